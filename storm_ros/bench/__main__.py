@@ -1,0 +1,22 @@
+"""``scripts/bench <name>``: run one benchmark; ``scripts/bench --help`` lists them."""
+
+import argparse
+import importlib
+
+BENCHMARKS = {
+    'kinematics': 'FK of every link + EE Jacobian vs pytorch-kinematics',
+}
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(prog='scripts/bench', description=__doc__)
+    commands = parser.add_subparsers(dest='name', required=True)
+    for name, summary in BENCHMARKS.items():
+        module = importlib.import_module(f'storm_ros.bench.{name}')
+        module.add_arguments(commands.add_parser(name, help=summary, description=summary))
+    args = parser.parse_args(argv)
+    importlib.import_module(f'storm_ros.bench.{args.name}').run(args)
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,53 @@
+"""Timing helpers shared by the benchmarks."""
+
+from dataclasses import dataclass
+import os
+import platform
+import time
+
+import numpy as np
+import torch
+
+
+@dataclass(frozen=True)
+class Timing:
+    """Latency statistics of repeated calls, in milliseconds."""
+
+    median_ms: float
+    p95_ms: float
+    samples: int
+
+    def __str__(self) -> str:
+        return f'median {self.median_ms:8.3f} ms  p95 {self.p95_ms:8.3f} ms'
+
+
+def measure(function, repeats: int = 50, warmup: int = 5) -> Timing:
+    """Call ``function()`` warmup + repeats times; statistics of the timed repeats."""
+    for _ in range(warmup):
+        function()
+    samples = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function()
+        samples.append(time.perf_counter() - start)
+    ms = np.array(samples) * 1e3
+    return Timing(float(np.median(ms)), float(np.percentile(ms, 95)), repeats)
+
+
+def machine() -> str:
+    """One line describing this machine and the torch build."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open('/proc/cpuinfo') as stream:
+            names = [line.split(':', 1)[1].strip() for line in stream
+                     if line.startswith('model name')]
+        cpu = names[0] if names else cpu
+    except OSError:
+        pass
+    return (f'{cpu}, {os.cpu_count()} CPUs, torch {torch.__version__} '
+            f'({torch.get_num_threads()} threads), Python {platform.python_version()}')
+
+
+def ratio(slow: Timing, fast: Timing) -> float:
+    """How many times faster ``fast`` is than ``slow`` (by median)."""
+    return slow.median_ms / fast.median_ms

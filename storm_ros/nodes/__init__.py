@@ -1,0 +1,1 @@
+"""rclpy nodes: thin wrappers around one core object each, plus shared message helpers."""

@@ -1,0 +1,16 @@
+"""QoS profiles of the storm_ros topics (DESIGN.md section 4)."""
+
+from rclpy.qos import (
+    DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
+
+SENSOR = QoSProfile(reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST,
+                    depth=10)
+"""High-rate state streams (joint states, camera clouds): newest wins, no retransmits."""
+
+RELIABLE = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+                      depth=10)
+"""Commands, goals, diagnostics."""
+
+LATCHED = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
+                     depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+"""Scene clouds and one-shot data: a late subscriber still gets the last message."""

@@ -1,0 +1,1 @@
+"""Robot model: URDF kinematic tree, batched torch kinematics, collision spheres."""

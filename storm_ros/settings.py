@@ -1,0 +1,124 @@
+"""
+Typed settings of the core objects, with the metadata that ROS parameters need.
+
+A settings class is a frozen dataclass whose fields are declared with
+``setting(...)``: type (from the annotation), description, range, read-only.
+The *values* live in one place, the node's parameter file under ``config/``
+(``<node>: ros__parameters: {...}``); ``load_settings`` reads them. The nodes map
+fields one-to-one onto ROS parameters (storm_ros.nodes.parameters), so the
+YAML, the dataclass and ``ros2 param`` never disagree.
+"""
+
+import dataclasses
+import math
+from pathlib import Path
+import typing
+
+from storm_ros.data import data_path
+import yaml
+
+SCALAR_TYPES = (bool, int, float, str)
+
+
+def setting(description: str, low: float | None = None, high: float | None = None,
+            choices: tuple | None = None, read_only: bool = False) -> dataclasses.Field:
+    """
+    Declare a settings field (no default: values come from the parameter file).
+
+    low/high bound numbers (and every element of numeric lists), inclusive;
+    choices restricts strings; read_only settings cannot change after start-up.
+    """
+    return dataclasses.field(metadata={
+        'description': description, 'low': low, 'high': high, 'choices': choices,
+        'read_only': read_only})
+
+
+def field_type(cls, field: dataclasses.Field):
+    """Return (base type, is_list) of a settings field, e.g. (float, True) for list[float]."""
+    annotation = typing.get_type_hints(cls)[field.name]
+    if typing.get_origin(annotation) is list:
+        return typing.get_args(annotation)[0], True
+    return annotation, False
+
+
+def _coerce(cls, field, value):
+    base, is_list = field_type(cls, field)
+    if is_list and (isinstance(value, (str, bytes)) or not hasattr(value, '__iter__')):
+        raise ValueError(f'{field.name} must be a list of {base.__name__}')
+    values = list(value) if is_list else [value]
+    out = []
+    for item in values:
+        if hasattr(item, 'item'):  # numpy scalars
+            item = item.item()
+        if base is float and isinstance(item, (int, float)) and not isinstance(item, bool):
+            item = float(item)
+        if not isinstance(item, base) or (base is int and isinstance(item, bool)):
+            raise ValueError(f'{field.name} must be {base.__name__}, got {item!r}')
+        out.append(item)
+    return out if is_list else out[0]
+
+
+def check_field(cls, field: dataclasses.Field, value):
+    """Coerce and range-check one value; raise ValueError naming the setting."""
+    value = _coerce(cls, field, value)
+    meta = field.metadata
+    items = value if isinstance(value, list) else [value]
+    for item in items:
+        if isinstance(item, float) and not math.isfinite(item):
+            raise ValueError(f'{field.name} must be finite, got {item}')
+        if meta['low'] is not None and item < meta['low']:
+            raise ValueError(f'{field.name} must be >= {meta["low"]}, got {item}')
+        if meta['high'] is not None and item > meta['high']:
+            raise ValueError(f'{field.name} must be <= {meta["high"]}, got {item}')
+        if meta['choices'] is not None and item not in meta['choices']:
+            raise ValueError(f'{field.name} must be one of {meta["choices"]}, got {item!r}')
+    return value
+
+
+def settings_from_mapping(cls, mapping: dict, source: str = 'settings'):
+    """Build and validate ``cls`` from a mapping; every field must be present, no extras."""
+    fields = {field.name: field for field in dataclasses.fields(cls)}
+    missing = sorted(set(fields) - set(mapping))
+    extra = sorted(set(mapping) - set(fields))
+    if missing or extra:
+        raise ValueError(f'{source}: missing {missing}, unknown {extra}')
+    values = {name: check_field(cls, field, mapping[name]) for name, field in fields.items()}
+    instance = cls(**values)
+    check = getattr(instance, 'check', None)
+    if check is not None:
+        check()
+    return instance
+
+
+def updated(instance, changes: dict):
+    """Return a copy of a settings instance with ``changes`` applied and validated."""
+    cls = type(instance)
+    fields = {field.name: field for field in dataclasses.fields(cls)}
+    unknown = sorted(set(changes) - set(fields))
+    if unknown:
+        raise ValueError(f'unknown settings {unknown}')
+    for name in changes:
+        if fields[name].metadata['read_only']:
+            raise ValueError(f'{name} is read-only')
+    mapping = dataclasses.asdict(instance)
+    mapping.update(changes)
+    return settings_from_mapping(cls, mapping)
+
+
+def parameter_file_values(relative_path: str, node_name: str) -> dict:
+    """Read the ``ros__parameters`` of ``node_name`` from a package parameter file."""
+    path = Path(data_path(relative_path))
+    with open(path) as stream:
+        content = yaml.safe_load(stream) or {}
+    try:
+        return dict(content[node_name]['ros__parameters'])
+    except (KeyError, TypeError) as exc:
+        raise ValueError(f'{path} has no {node_name}: ros__parameters section') from exc
+
+
+def load_settings(cls, relative_path: str, node_name: str, prefix: str = ''):
+    """Build settings ``cls`` from a package parameter file (fields named ``prefix + name``)."""
+    values = parameter_file_values(relative_path, node_name)
+    names = {field.name for field in dataclasses.fields(cls)}
+    mapping = {name: values[prefix + name] for name in names if prefix + name in values}
+    return settings_from_mapping(cls, mapping, f'{relative_path} [{node_name}]')
