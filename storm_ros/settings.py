@@ -111,9 +111,20 @@ def parameter_file_values(relative_path: str, node_name: str) -> dict:
     with open(path) as stream:
         content = yaml.safe_load(stream) or {}
     try:
-        return dict(content[node_name]['ros__parameters'])
+        return _flatten(content[node_name]['ros__parameters'])
     except (KeyError, TypeError) as exc:
         raise ValueError(f'{path} has no {node_name}: ros__parameters section') from exc
+
+
+def _flatten(mapping: dict, prefix: str = '') -> dict:
+    """Nested parameter dicts to dotted names, as ROS reads parameter files."""
+    flat = {}
+    for key, value in mapping.items():
+        if isinstance(value, dict):
+            flat.update(_flatten(value, f'{prefix}{key}.'))
+        else:
+            flat[f'{prefix}{key}'] = value
+    return flat
 
 
 def load_settings(cls, relative_path: str, node_name: str, prefix: str = ''):
