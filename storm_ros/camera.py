@@ -51,7 +51,7 @@ class CameraSettings:
         return transform
 
     def ray_directions(self) -> np.ndarray:
-        """Unit ray directions (H', W', 3) in the optical frame of the downsampled pixels."""
+        """Return unit ray directions (H', W', 3) of the downsampled pixels, optical frame."""
         u = np.arange(0, self.width, self.downsample) + 0.5
         v = np.arange(0, self.height, self.downsample) + 0.5
         uu, vv = np.meshgrid(u, v)

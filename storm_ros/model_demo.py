@@ -21,8 +21,8 @@ def render_spheres(robot: RobotModel, q: np.ndarray, path: Path) -> None:
     links = robot.spheres.links
     colours = pyplot.get_cmap('tab20')(np.linspace(0, 1, len(links)))
     figure, axes = pyplot.subplots(1, 3, figsize=(15, 5))
-    for ax, (i, j, title) in zip(axes, [(0, 2, 'side (x-z)'), (1, 2, 'front (y-z)'),
-                                       (0, 1, 'top (x-y)')]):
+    views = [(0, 2, 'side (x-z)'), (1, 2, 'front (y-z)'), (0, 1, 'top (x-y)')]
+    for ax, (i, j, title) in zip(axes, views):
         for centre, radius, link in zip(centres, radii, robot.spheres.link):
             ax.add_patch(pyplot.Circle((centre[i], centre[j]), radius, alpha=0.35,
                                        color=colours[links.index(link)]))

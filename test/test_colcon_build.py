@@ -48,8 +48,9 @@ def test_colcon_builds_an_ament_python_package(tmp_path):
     # The installed package finds its data through the ament index, not the checkout.
     site = next((prefix / 'lib').glob('python*/site-packages'))
     env = dict(os.environ, AMENT_PREFIX_PATH=str(prefix), PYTHONPATH=str(site))
+    script = 'import storm_ros.data as d; print(d.data_path("urdf/panda.urdf"))'
     found = subprocess.run(
-        [sys.executable, '-c', 'import storm_ros.data as d; print(d.data_path("urdf/panda.urdf"))'],
+        [sys.executable, '-c', script],
         env=env, capture_output=True, text=True, cwd=tmp_path, timeout=60)
     assert found.returncode == 0, found.stderr
     assert Path(found.stdout.strip()) == share / 'urdf' / 'panda.urdf'
