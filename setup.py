@@ -5,7 +5,12 @@ from pathlib import Path
 from setuptools import find_packages, setup
 
 PACKAGE = 'storm_ros'
-NODES = {}
+NODES = {
+    'joint_state_filter': 'storm_ros.nodes.joint_state_filter:main',
+    'mppi_planner': 'storm_ros.nodes.mppi_planner:main',
+    'pointcloud_filter': 'storm_ros.nodes.pointcloud_filter:main',
+    'torque_controller': 'storm_ros.nodes.torque_controller:main',
+}
 
 
 def share_files(folder):

@@ -95,3 +95,18 @@ self_collision_ignore:
   panda_link7: [panda_hand, panda_leftfinger, panda_rightfinger]
   panda_hand: [panda_leftfinger, panda_rightfinger]
   panda_leftfinger: [panda_rightfinger]
+
+# Body masking of the point-cloud filter: spheres grow by the filter's
+# mask_margin (default 0.03 m) plus, for the links below, this extra (m). A
+# link's body (its URDF collision geometry, which MuJoCo renders too) reaches
+# out of its own spheres by up to: link0 0.089 (the base block's corners; the
+# real base mesh 0.04, franka_facts.md section 4), link3 0.063, link4 0.060,
+# link5 0.063 (capsule ends and the forearm cylinder rim), every other link
+# <= 0.026. Extra = that gap - 0.03, rounded up to 5 mm, so every surface point
+# of the body is masked in any configuration
+# (test/test_robot_body.py::test_mask_covers_collision_geometry).
+mask_extra_margin:
+  panda_link0: 0.06
+  panda_link3: 0.035
+  panda_link4: 0.03
+  panda_link5: 0.035

@@ -5,6 +5,10 @@ import importlib
 
 BENCHMARKS = {
     'kinematics': 'FK of every link + EE Jacobian vs pytorch-kinematics',
+    'selfcollision': 'self-collision latency, learned vs analytic, vs batch size (Fig. 9a)',
+    'mppi': 'one MPPI iteration vs pytorch_mppi',
+    'sim': 'real-time factor of MuJoCo + Eq 8 torque law + 1 kHz JointState, camera on/off',
+    'perception': 'point-cloud filter per 848x480 frame, by stage; joint-state filter update',
 }
 
 

@@ -1,32 +1,21 @@
 """``main()`` boilerplate shared by every node: init, spin, clean shutdown on Ctrl-C/SIGTERM."""
 
-import signal
-
 import rclpy
 from rclpy.executors import ExternalShutdownException
 
 
-def _raise_interrupt(*_):
-    raise KeyboardInterrupt
-
-
-def run_node(node_factory, args=None, executor=None) -> None:
+def run_node(node_factory, args=None) -> None:
     """
     Create the node with ``node_factory()``, spin it until shutdown, then clean up.
 
-    SIGTERM is handled like Ctrl-C so that a node stopped by a supervisor (or a
-    test) still runs its cleanup (e.g. closes a bag).
+    rclpy's own signal handlers turn SIGINT and SIGTERM into a shutdown of the
+    spin, so a node stopped by a supervisor (or a test) still runs ``close()``.
     """
     rclpy.init(args=args)
-    signal.signal(signal.SIGTERM, _raise_interrupt)
     node = None
     try:
         node = node_factory()
-        if executor is None:
-            rclpy.spin(node)
-        else:
-            executor.add_node(node)
-            executor.spin()
+        rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -44,21 +44,26 @@ class SettingsParameters:
 
     ``current`` always holds the last good settings. A ``ros2 param set`` that fails
     validation is refused with the reason, and ``current`` stays. ``on_change`` is
-    called with the new settings after every accepted change.
+    called with the new settings after every accepted change. ``validate``, if
+    given, checks what the dataclass alone cannot (e.g. against the robot model):
+    it raises ValueError to refuse the start-up values or a change.
     """
 
-    def __init__(self, node: Node, defaults, prefix: str = '', on_change=None):
+    def __init__(self, node: Node, defaults, prefix: str = '', on_change=None, validate=None):
         self._node = node
         self._prefix = prefix
         self._cls = type(defaults)
         self._fields = {prefix + f.name: f for f in dataclasses.fields(self._cls)}
         self.on_change = on_change
+        self.validate = validate
         values = {}
         for name, field in self._fields.items():
             default = getattr(defaults, field.name)
             param = node.declare_parameter(name, default, descriptor(self._cls, field, name))
             values[field.name] = param.value
         self.current = settings_from_mapping(self._cls, values, f'{node.get_name()} parameters')
+        if validate is not None:
+            validate(self.current)
         node.add_on_set_parameters_callback(self._on_set)
 
     def _on_set(self, params: list[Parameter]) -> SetParametersResult:
@@ -67,6 +72,8 @@ class SettingsParameters:
             return SetParametersResult(successful=True)
         try:
             candidate = updated(self.current, changes)
+            if self.validate is not None:
+                self.validate(candidate)
         except ValueError as exc:
             self._node.get_logger().error(f'parameter change refused: {exc}')
             return SetParametersResult(successful=False, reason=str(exc))

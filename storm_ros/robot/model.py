@@ -6,7 +6,7 @@ config/robot.yaml, config/spheres.yaml); nothing about the Panda is written
 here. ``RobotModel.load()`` is the one way the rest of the package gets it.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from itertools import combinations
 from pathlib import Path
 
@@ -47,12 +47,16 @@ class SphereModel:
     Collision spheres: link (S,), centre (S, 3) in the link frame (m), radius (S,) (m).
 
     ignored_link_pairs: unordered link pairs left out of self-collision.
+    mask_extra_margin: per link, how much more than the point-cloud filter's
+    margin its spheres grow for body masking (m), where the link's body reaches
+    further out of its spheres than that margin covers.
     """
 
     link: tuple[str, ...]
     center: np.ndarray
     radius: np.ndarray
     ignored_link_pairs: frozenset[frozenset[str]]
+    mask_extra_margin: dict[str, float] = field(default_factory=dict)
 
     @property
     def links(self) -> list[str]:
@@ -103,11 +107,15 @@ def load_spheres(path: Path, links: list[str]) -> SphereModel:
     for link, partners in content.get('self_collision_ignore', {}).items():
         for partner in partners:
             ignored.add(frozenset((link, partner)))
-    unknown = sorted(set(names + [n for p in ignored for n in p]) - set(links))
+    extra = {link: float(value) for link, value in
+             (content.get('mask_extra_margin') or {}).items()}
+    if any(not value >= 0 for value in extra.values()):
+        raise ValueError(f'{path}: mask_extra_margin values must be >= 0')
+    unknown = sorted(set(names + [n for p in ignored for n in p] + list(extra)) - set(links))
     if unknown:
         raise ValueError(f'{path} names links that are not in the URDF: {unknown}')
     return SphereModel(tuple(names), np.array(centres, float), np.array(radii, float),
-                       frozenset(ignored))
+                       frozenset(ignored), extra)
 
 
 class RobotModel:

@@ -61,3 +61,8 @@ def quaternion_error_percent(quat, goal) -> np.ndarray:
     quat = quat / np.linalg.norm(quat, axis=-1, keepdims=True)
     goal = goal / np.linalg.norm(goal, axis=-1, keepdims=True)
     return 100.0 * (1.0 - np.abs(np.sum(quat * goal, axis=-1)))
+
+
+def quat_xyzw_to_wxyz(quat) -> np.ndarray:
+    """Reorder (x, y, z, w) quaternions to MuJoCo's (w, x, y, z)."""
+    return np.roll(np.asarray(quat, dtype=float), 1, axis=-1)

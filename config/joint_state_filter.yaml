@@ -1,0 +1,16 @@
+# Parameters of the joint_state_filter node; also the defaults of the ROS-free
+# filter (storm_ros.estimation.joint_state_filter.JointStateFilterSettings).
+joint_state_filter:
+  ros__parameters:
+    # EMA weights of a new measurement (1: raw), chosen on the simulator's reaching
+    # motion (test/data/joint_state_reaching.npz; python -m storm_ros.estimation.evaluation).
+    # Velocity 0.1: 4.1x lower RMS error than raw, no lag; a model error (commanded
+    # vs actual acceleration) decays in (1 - 0.1) / 0.1 = 9 ms, about one control
+    # period (0.05 would give 5.3x but 19 ms). Position 0.2: near the RMS optimum
+    # (2.7x lower than raw; 0.1 gives 2.6x, 0.5 1.7x).
+    position_coefficient: 0.2
+    velocity_coefficient: 0.1
+    # A joint measured this far from the prediction (rad) resets the filter.
+    reset_threshold: 0.2
+    # Commands older than this (s) stop driving the prediction (10 control periods).
+    command_timeout: 0.1

@@ -1,0 +1,58 @@
+# Parameters of the mppi_planner node; also the defaults of the ROS-free
+# MPPI controller (storm_ros.mpc.settings.MPPISettings).
+mppi_planner:
+  ros__parameters:
+    num_particles: 500
+    max_particles: 2000
+    horizon: 30
+    base_dt: 0.02
+    uniform_steps: 15
+    max_dt: 0.2
+    control_period: 0.01
+    sampler: mixed
+    bspline_fraction: 0.6
+    knot_scale: 4
+    comb_coefficients: [0.3, 0.4, 0.3]
+    fixed_samples: true
+    seed: 0
+    zero_acceleration_particles: 2
+    noise_std: 0.3
+    min_noise_std: 0.02
+    update_covariance: true
+    covariance_step_size: 0.7
+    temperature: 1.0
+    discount: 0.98
+    mean_step_size: 0.9
+    reset_on_new_goal: false
+    pose_position_weight: 150.0
+    pose_orientation_weight: 20.0
+    position_axis_weights: [1.0, 1.0, 1.0]
+    orientation_axis_weights: [1.0, 1.0, 1.0]
+    pose_norm: linear
+    stop_weight: 100.0
+    stop_acceleration_fraction: 0.1
+    velocity_weight: 1.0
+    joint_limit_weight: 100.0
+    joint_limit_margin: 0.1
+    manipulability_weight: 30.0
+    manipulability_threshold: 0.05
+    collision_weight: 1000.0
+    device: cpu
+    # Collision terms (storm_ros.mpc.settings.CollisionSettings).
+    self_collision_model: analytic
+    self_collision_fallback: true
+    self_collision_margin: 0.02
+    scene_collision_mode: binary
+    scene_collision_margin: 0.03
+    scene_collision_interpolation: nearest
+    scene_grid_resolution: 0.02
+    scene_grid_lower: [-0.3, -0.8, -0.1]
+    scene_grid_upper: [1.1, 0.8, 1.2]
+    # Node (storm_ros.nodes.mppi_planner.PlannerNodeSettings).
+    base_frame: panda_link0
+    stale_state_timeout: 0.05
+    shoulder_link: panda_link2
+    max_reach: 0.95
+    markers_period: 0.1
+    diagnostics_period: 1.0
+    worker_threads: 0

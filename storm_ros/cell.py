@@ -1,0 +1,108 @@
+"""
+Start the simulated cell: the four nodes as separate processes, in one ROS domain.
+
+There is no ros2 launch in a pip-only install, so this is the cell's launcher
+(scripts/demo, the closed-loop tests and ``scripts/bench loop`` use it). Every
+process gets ``ROS_DOMAIN_ID`` and its log file; ``stop()`` ends them all with
+SIGINT, then SIGTERM, then SIGKILL.
+"""
+
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import tempfile
+
+CELL_NODES = ('torque_controller', 'joint_state_filter', 'pointcloud_filter', 'mppi_planner')
+
+
+def ros_value(value) -> str:
+    """Format a Python value as a ``-p name:=value`` command-line parameter."""
+    if isinstance(value, bool):
+        return 'true' if value else 'false'
+    if isinstance(value, (list, tuple)):
+        return '[' + ','.join(ros_value(v) for v in value) + ']'
+    return str(value)
+
+
+class NodeProcess:
+    """One storm_ros node run as ``python -m storm_ros.nodes.<node> --ros-args ...``."""
+
+    def __init__(self, node: str, domain_id: int, parameters: dict | None = None,
+                 log_dir: str | Path | None = None, remaps: dict | None = None,
+                 name: str | None = None):
+        self.node = node
+        args = [sys.executable, '-m', f'storm_ros.nodes.{node}', '--ros-args']
+        for key, value in (parameters or {}).items():
+            args += ['-p', f'{key}:={ros_value(value)}']
+        for old, new in (remaps or {}).items():
+            args += ['-r', f'{old}:={new}']
+        if name:
+            args += ['-r', f'__node:={name}']
+        env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), PYTHONUNBUFFERED='1')
+        log_dir = Path(log_dir or tempfile.mkdtemp(prefix='storm_ros-'))
+        log_dir.mkdir(parents=True, exist_ok=True)
+        self.log_path = log_dir / f'{name or node}.log'
+        self._log = open(self.log_path, 'w')
+        self.process = subprocess.Popen(args, env=env, stdout=self._log,
+                                        stderr=subprocess.STDOUT)
+
+    def output(self) -> str:
+        return self.log_path.read_text()
+
+    def alive(self) -> bool:
+        return self.process.poll() is None
+
+    def stop(self, timeout: float = 10.0) -> int:
+        """End the process (SIGINT, then SIGTERM, then SIGKILL); return its exit code."""
+        for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+            if self.process.poll() is not None:
+                break
+            self.process.send_signal(sig)
+            try:
+                self.process.wait(timeout)
+            except subprocess.TimeoutExpired:
+                continue
+        self._log.close()
+        return self.process.wait()
+
+
+class Cell:
+    """The four cell nodes; ``parameters`` maps a node name to its ``-p`` overrides."""
+
+    def __init__(self, domain_id: int, lockstep: bool, parameters: dict | None = None,
+                 log_dir: str | Path | None = None, nodes=CELL_NODES):
+        self.domain_id = domain_id
+        self.log_dir = Path(log_dir or tempfile.mkdtemp(prefix='storm_ros-cell-'))
+        self.processes: dict[str, NodeProcess] = {}
+        parameters = parameters or {}
+        for node in nodes:
+            self.start(node, {**self.time_parameters(node, lockstep), **parameters.get(node, {})})
+
+    @staticmethod
+    def time_parameters(node: str, lockstep: bool) -> dict:
+        """Return the time-mode parameters of a node: the simulator is the clock."""
+        if node == 'torque_controller':
+            return {'mode': 'lockstep' if lockstep else 'realtime'}
+        return {'use_sim_time': True}
+
+    def start(self, node: str, parameters: dict) -> NodeProcess:
+        """(Re)start one node of the cell."""
+        process = NodeProcess(node, self.domain_id, parameters, self.log_dir)
+        self.processes[node] = process
+        return process
+
+    def kill(self, node: str) -> None:
+        """Kill one node at once (SIGKILL), as a crash would."""
+        self.processes[node].process.kill()
+        self.processes[node].stop()
+
+    def dead(self) -> list[str]:
+        """Return the nodes whose process has exited."""
+        return [name for name, process in self.processes.items() if not process.alive()]
+
+    def stop(self) -> None:
+        """End every process of the cell."""
+        for process in reversed(list(self.processes.values())):
+            process.stop()

@@ -1,0 +1,179 @@
+"""
+Watch the running cell from outside: send goals, measure errors and clearance.
+
+An rclpy node in its own context (spun on a background thread) that listens to
+/clock, /storm/ee_pose, /storm/command and /diagnostics and publishes
+/goal_pose. Used by scripts/demo, the closed-loop cell tests and the loop
+benchmark. Clearance is the smallest signed distance between the robot's
+collision spheres (all links but the fixed base) and the scene's obstacles,
+evaluated at every commanded state.
+"""
+
+import threading
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseStamped
+import numpy as np
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rosgraph_msgs.msg import Clock
+from storm_ros.nodes.messages import arrays_to_pose, pose_to_arrays, stamp_to_seconds
+from storm_ros.nodes.qos import RELIABLE
+from storm_ros.robot.model import RobotModel
+from storm_ros.robot.transforms import quaternion_error_percent
+from storm_ros.sim.scene import Scene
+import torch
+from trajectory_msgs.msg import JointTrajectory
+
+
+class CellMonitor:
+    """An observer and goal sender for a cell in ROS domain ``domain_id``."""
+
+    def __init__(self, domain_id: int, scene: Scene | None = None):
+        self.robot = RobotModel.load()
+        self.scene = scene or Scene.load()
+        self._kinematics = self.robot.kinematics(dtype=torch.float64)
+        moving = [i for i, link in enumerate(self.robot.spheres.link) if link != 'panda_link0']
+        self._moving = np.array(moving)
+        self._lock = threading.Lock()
+        self._time = 0.0
+        self._ee = None
+        self._clearance: list[tuple[float, float]] = []
+        self._commands: list[tuple[float, np.ndarray]] = []
+        self.diagnostics: dict[str, dict[str, str]] = {}
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.node = rclpy.create_node('cell_monitor', context=self.context)
+        self.node.create_subscription(Clock, '/clock', self._on_clock, 10)
+        self.node.create_subscription(PoseStamped, '/storm/ee_pose', self._on_ee, RELIABLE)
+        self.node.create_subscription(JointTrajectory, '/storm/command', self._on_command,
+                                      RELIABLE)
+        self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics,
+                                      RELIABLE)
+        self.goal_publisher = self.node.create_publisher(PoseStamped, '/goal_pose', RELIABLE)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self._spinner = threading.Thread(target=self._spin, daemon=True)
+        self._spinner.start()
+
+    def _spin(self) -> None:
+        try:
+            self.executor.spin()
+        except (ExternalShutdownException, rclpy.executors.ShutdownException):
+            pass
+
+    def _on_clock(self, msg: Clock) -> None:
+        with self._lock:
+            self._time = stamp_to_seconds(msg.clock)
+
+    def _on_ee(self, msg: PoseStamped) -> None:
+        position, quaternion = pose_to_arrays(msg.pose)
+        with self._lock:
+            self._ee = (stamp_to_seconds(msg.header.stamp), position, quaternion)
+
+    def _on_command(self, msg: JointTrajectory) -> None:
+        index = {name: i for i, name in enumerate(msg.joint_names)}
+        q = np.array([msg.points[0].positions[index[name]] for name in self.robot.joint_names])
+        centres = self._kinematics(torch.as_tensor(q[None]), jacobian=False).sphere_centers[0]
+        centres = centres.numpy()[self._moving]
+        radius = self.robot.spheres.radius[self._moving]
+        clearance = min(float(np.min(item.signed_distance(centres) - radius))
+                        for item in self.scene.obstacles) if self.scene.obstacles else np.inf
+        stamp = stamp_to_seconds(msg.header.stamp)
+        with self._lock:
+            self._clearance.append((stamp, clearance))
+            self._commands.append((stamp, q))
+
+    def _on_diagnostics(self, msg: DiagnosticArray) -> None:
+        with self._lock:
+            for status in msg.status:
+                self.diagnostics[status.name] = {kv.key: kv.value for kv in status.values}
+
+    def sim_time(self) -> float:
+        with self._lock:
+            return self._time
+
+    def ee_pose(self):
+        """Return the latest (stamp, position (3,), quaternion (4,)) or None."""
+        with self._lock:
+            return self._ee
+
+    def commands(self) -> list[tuple[float, np.ndarray]]:
+        """Return (stamp, q (n,)) of every command received so far."""
+        with self._lock:
+            return list(self._commands)
+
+    def wait_for(self, predicate, wall_timeout: float, what: str):
+        """Wait until predicate() is truthy (checked every 20 ms); raise TimeoutError."""
+        end = time.monotonic() + wall_timeout
+        while time.monotonic() < end:
+            value = predicate()
+            if value:
+                return value
+            time.sleep(0.02)
+        raise TimeoutError(f'timed out after {wall_timeout} s waiting for {what}')
+
+    def wait_until_ready(self, timeout: float, cell=None) -> None:
+        """Wait until the planner publishes end-effector poses (and every node lives)."""
+        def ready():
+            if cell is not None and cell.dead():
+                raise RuntimeError(f'cell nodes exited: {cell.dead()} (logs: {cell.log_dir})')
+            return self.ee_pose() is not None
+        self.wait_for(ready, timeout, 'the planner to start')
+
+    def send_goal(self, position, orientation, frame_id: str = 'panda_link0') -> None:
+        msg = PoseStamped()
+        msg.header.frame_id = frame_id
+        msg.pose = arrays_to_pose(position, orientation)
+        self.goal_publisher.publish(msg)
+
+    def goal_errors(self, goal) -> tuple[float, float]:
+        """Return (position error m, quaternion error %) of the latest EE pose to a goal."""
+        _, position, quaternion = self.ee_pose()
+        return (float(np.linalg.norm(position - np.asarray(goal['position']))),
+                float(quaternion_error_percent(quaternion, goal['orientation'])))
+
+    def wait_until_reached(self, goal, timeout: float, position_tolerance: float,
+                           quaternion_tolerance: float, hold: float = 0.2,
+                           wall_per_sim_second: float = 60.0) -> float | None:
+        """
+        Return the sim time the goal was first reached and then held for ``hold`` s.
+
+        None if not reached within ``timeout`` s of sim time (or the wall-clock
+        cap of wall_per_sim_second per sim second, for a stalled cell).
+        """
+        start = self.sim_time()
+        wall_end = time.monotonic() + 30.0 + wall_per_sim_second * timeout
+        since = None
+        while self.sim_time() - start < timeout and time.monotonic() < wall_end:
+            pose = self.ee_pose()
+            if pose is not None and pose[0] >= start:
+                p_error, q_error = self.goal_errors(goal)
+                inside = p_error < position_tolerance and q_error < quaternion_tolerance
+                since = (since if since is not None else pose[0]) if inside else None
+                if since is not None and pose[0] - since >= hold:
+                    return since
+            time.sleep(0.01)
+        return None
+
+    def min_clearance_since(self, start: float) -> float:
+        """Return the smallest sphere-obstacle clearance (m) of commands stamped >= start."""
+        with self._lock:
+            values = [c for t, c in self._clearance if t >= start]
+        return min(values) if values else float('inf')
+
+    def planner_latency(self) -> str:
+        """Return the planner's reported latency 'median / p95 ms'."""
+        with self._lock:
+            values = next((v for name, v in self.diagnostics.items()
+                           if name.endswith('mppi_planner/controller')), {})
+        if 'latency_median_ms' not in values:
+            return 'n/a'
+        return f'{values["latency_median_ms"]} / {values["latency_p95_ms"]} ms'
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+        self._spinner.join(timeout=2.0)

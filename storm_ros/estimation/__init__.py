@@ -1,0 +1,1 @@
+"""Joint-state estimation: the predictive EMA filter of the measured arm state (ROS-free)."""

@@ -1,0 +1,1 @@
+"""STORM's MPPI controller (ROS-free): sampling, rollout, cost terms, update."""

@@ -1,0 +1,214 @@
+"""
+STORM's MPPI controller: one object, ``set_goal(...)`` then ``step(state, t)``.
+
+Each step shifts the mean acceleration sequence by the time elapsed since the
+last step, samples K sequences around it, rolls them out, scores them with the
+cost stack, and moves the mean towards their softmax-weighted average
+(paper section 1, DESIGN.md section 6). The command is the updated mean's
+first acceleration, applied from the state the step planned from.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from storm_ros.mpc.costs.stack import CollisionTerm, CostStack
+from storm_ros.mpc.rollout import integrate, Rollout
+from storm_ros.mpc.sampling import NoiseSampler
+from storm_ros.mpc.schedule import resample, shift_in_time, start_times, time_steps
+from storm_ros.mpc.settings import MPPISettings
+from storm_ros.robot.model import RobotModel
+from storm_ros.robot.transforms import quat_xyzw_to_matrix
+from storm_ros.settings import settings_from_mapping
+import torch
+
+
+@dataclass(frozen=True)
+class RobotState:
+    """Joint state at one instant: q (rad), qd (rad/s), qdd (rad/s^2), each (n,)."""
+
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+
+
+@dataclass
+class Plan:
+    """
+    Result of one MPPI step, in numpy.
+
+    time: the state time the plan starts at (s); q, qd, qdd (n,): the desired
+    state at ``time`` and the acceleration to hold over the next control
+    period. step_times (H,): end time of every horizon step relative to
+    ``time``; mean_q/mean_qd/mean_qdd (H, n): the mean trajectory after the
+    update. best_ee_positions (k, H, 3): end-effector paths of the k cheapest
+    rollouts (base frame, m). costs: each weighted cost term of the cheapest
+    rollout summed over the horizon; total_cost: its discounted total.
+    """
+
+    time: float
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    step_times: np.ndarray
+    mean_q: np.ndarray
+    mean_qd: np.ndarray
+    mean_qdd: np.ndarray
+    best_ee_positions: np.ndarray
+    costs: dict[str, float]
+    total_cost: float
+
+
+class MPPIController:
+    """MPPI over joint accelerations for a RobotModel, on one torch device."""
+
+    def __init__(self, robot: RobotModel, settings: MPPISettings | None = None,
+                 self_collision: CollisionTerm | None = None,
+                 scene_collision: CollisionTerm | None = None,
+                 dtype: torch.dtype = torch.float32):
+        settings = settings or MPPISettings.defaults()
+        self.robot = robot
+        self.device = torch.device(settings.device)
+        self.dtype = dtype
+        self.kinematics = robot.kinematics(self.device, dtype)
+        self.costs = CostStack(self.kinematics, self_collision, scene_collision)
+        self._acceleration_limit = self._tensor(robot.limits.acceleration)
+        self.settings = settings
+        self._build(settings)
+        self.goal_position = None
+        self.goal_quaternion = None
+        self.reset()
+
+    def _tensor(self, array) -> torch.Tensor:
+        return torch.as_tensor(np.asarray(array), dtype=self.dtype, device=self.device)
+
+    def _build(self, settings: MPPISettings) -> None:
+        self.sampler = NoiseSampler(
+            settings.sampler, self.robot.dof, settings.knot_scale, settings.comb_coefficients,
+            settings.bspline_fraction, settings.fixed_samples, settings.seed, self.device,
+            self.dtype)
+        self.dt64 = time_steps(settings.horizon, settings.base_dt, settings.uniform_steps,
+                               settings.max_dt)
+        self.dt = self.dt64.to(self.device, self.dtype)
+        self._discounts = settings.discount ** torch.arange(
+            settings.horizon, dtype=self.dtype, device=self.device)
+
+    @property
+    def settings(self) -> MPPISettings:
+        return self._settings
+
+    @settings.setter
+    def settings(self, settings: MPPISettings) -> None:
+        self._settings = settings_from_mapping(type(settings), settings.__dict__)
+
+    def update_settings(self, settings: MPPISettings) -> None:
+        """
+        Apply new settings between steps, keeping the optimiser's state.
+
+        A new horizon or schedule resamples the mean over the new steps; a new
+        sampler configuration rebuilds the noise; read-only fields must not change.
+        """
+        old = self.settings
+        for name in ('max_particles', 'device'):
+            if getattr(settings, name) != getattr(old, name):
+                raise ValueError(f'{name} is read-only')
+        self.settings = settings
+        schedule = ('horizon', 'base_dt', 'uniform_steps', 'max_dt')
+        sampling = ('sampler', 'knot_scale', 'comb_coefficients', 'bspline_fraction',
+                    'fixed_samples', 'seed', 'discount')
+        if any(getattr(settings, f) != getattr(old, f) for f in schedule + sampling):
+            old_times = start_times(self.dt64)
+            self._build(settings)
+            self.mean = resample(self.mean, old_times, start_times(self.dt64))
+            self.best = resample(self.best, old_times, start_times(self.dt64))
+        if settings.noise_std != old.noise_std or not settings.update_covariance:
+            self.std = torch.full_like(self.std, settings.noise_std)
+
+    def reset(self) -> None:
+        """Forget the optimiser state: zero mean, initial noise, no warm start."""
+        h, n = self.settings.horizon, self.robot.dof
+        self.mean = torch.zeros(h, n, dtype=self.dtype, device=self.device)
+        self.best = self.mean.clone()
+        self.std = torch.full((n,), self.settings.noise_std, dtype=self.dtype,
+                              device=self.device)
+        self._last_time = None
+
+    def set_goal(self, position, quaternion_xyzw) -> None:
+        """Set the end-effector goal: position (3,) m, quaternion (x, y, z, w), base frame."""
+        position = np.asarray(position, float)
+        rotation = quat_xyzw_to_matrix(quaternion_xyzw)
+        changed = self.goal_position is not None and not (
+            np.allclose(position, self.goal_position)
+            and np.allclose(quaternion_xyzw, self.goal_quaternion))
+        self.goal_position = position
+        self.goal_quaternion = np.asarray(quaternion_xyzw, float)
+        self.costs.pose.set_goal(position, rotation)
+        if changed and self.settings.reset_on_new_goal:
+            self.reset()
+
+    def _sample(self) -> torch.Tensor:
+        """Return acceleration sequences (K, H, n): noise around the mean + special ones."""
+        s = self.settings
+        special = 2 + s.zero_acceleration_particles
+        noise = self.sampler.sample(s.num_particles - special, s.horizon)
+        samples = self.mean + self.std * noise
+        extra = [self.mean[None], self.best[None],
+                 torch.zeros(s.zero_acceleration_particles, s.horizon, self.robot.dof,
+                             dtype=self.dtype, device=self.device)]
+        samples = torch.cat([samples] + extra)
+        return torch.maximum(torch.minimum(samples, self._acceleration_limit),
+                             -self._acceleration_limit)
+
+    def evaluate(self, state: RobotState, sequences: torch.Tensor):
+        """Roll out sequences (K, H, n) from ``state``; return (rollout, cost (K, H), terms)."""
+        s = self.settings
+        q0 = self._tensor(state.q)
+        qd0 = self._tensor(state.qd)
+        rollout = integrate(q0, qd0, sequences, self.dt)
+        flat = rollout.q.reshape(-1, self.robot.dof)
+        rollout.kinematics = self.kinematics(
+            flat, jacobian=s.manipulability_weight > 0,
+            spheres=self.costs.needs_spheres(s))
+        cost, terms = self.costs(rollout, s)
+        return rollout, cost, terms
+
+    def step(self, state: RobotState, t: float) -> Plan:
+        """Run one MPPI iteration from ``state`` at time ``t`` (s) and return the plan."""
+        if self.goal_position is None:
+            raise RuntimeError('set_goal() before step()')
+        s = self.settings
+        if self._last_time is not None and t > self._last_time:
+            self.mean = shift_in_time(self.mean, self.dt64, t - self._last_time)
+            self.best = shift_in_time(self.best, self.dt64, t - self._last_time)
+        self._last_time = t
+
+        sequences = self._sample()
+        rollout, cost, terms = self.evaluate(state, sequences)
+        total = cost @ self._discounts
+        weights = torch.softmax(-(total - total.min()) / s.temperature, dim=0)
+        weighted_mean = torch.einsum('k,khn->hn', weights, sequences)
+        if s.update_covariance:
+            spread = torch.einsum('k,khn->n', weights, (sequences - self.mean).square())
+            variance = ((1 - s.covariance_step_size) * self.std.square()
+                        + s.covariance_step_size * spread / s.horizon)
+            self.std = variance.sqrt().clamp(min=s.min_noise_std)
+        self.mean = (1 - s.mean_step_size) * self.mean + s.mean_step_size * weighted_mean
+        best = int(torch.argmin(total))
+        self.best = sequences[best].clone()
+        return self._plan(state, t, rollout, terms, total, best)
+
+    def _plan(self, state: RobotState, t: float, rollout: Rollout, terms, total,
+              best: int) -> Plan:
+        k, h = rollout.shape
+        mean = integrate(self._tensor(state.q), self._tensor(state.qd), self.mean[None],
+                         self.dt)
+        cheapest = torch.topk(total, min(5, k), largest=False).indices
+        ee = rollout.kinematics.ee_position.reshape(k, h, 3)[cheapest]
+        return Plan(
+            time=t, q=np.asarray(state.q, float).copy(), qd=np.asarray(state.qd, float).copy(),
+            qdd=self.mean[0].double().cpu().numpy(),
+            step_times=torch.cumsum(self.dt64, 0).numpy(),
+            mean_q=mean.q[0].double().cpu().numpy(), mean_qd=mean.qd[0].double().cpu().numpy(),
+            mean_qdd=self.mean.double().cpu().numpy(),
+            best_ee_positions=ee.double().cpu().numpy(),
+            costs={name: float(term[best].sum()) for name, term in terms.items()},
+            total_cost=float(total[best]))

@@ -1,0 +1,35 @@
+"""
+Manipulability cost (paper Eq 4, continuous form).
+
+    m = sqrt(det(J J^T)),  cost = max(0, 1 - m / k_m)
+
+with J the (6, n) end-effector geometric Jacobian and k_m = 0.05 (Haviland &
+Corke's value for the Panda). det(J J^T) is computed by Gaussian elimination on
+the 6 x 6 symmetric positive semi-definite matrix with the batch as the last,
+contiguous axis: on a CPU this is several times faster than batched 6 x 6
+matrix products and torch.linalg.det.
+"""
+
+import torch
+
+
+def gram_determinant(jacobian_rows: torch.Tensor) -> torch.Tensor:
+    """Return det(J J^T) (B,) of Jacobians stored rows-first (6, n, B)."""
+    gram = torch.einsum('ajb,cjb->acb', jacobian_rows, jacobian_rows)
+    det = gram[0, 0].clamp(min=0)
+    while gram.shape[0] > 1:
+        pivot = gram[0, 0].clamp(min=1e-12)
+        factor = gram[1:, 0] / pivot
+        gram = gram[1:, 1:] - factor[:, None] * gram[0, 1:][None]
+        det = det * gram[0, 0].clamp(min=0)
+    return det
+
+
+def manipulability(jacobian_rows: torch.Tensor) -> torch.Tensor:
+    """Return the manipulability sqrt(det(J J^T)) (B,) of Jacobians (6, n, B)."""
+    return gram_determinant(jacobian_rows).clamp(min=0).sqrt()
+
+
+def manipulability_cost(jacobian_rows: torch.Tensor, threshold: float) -> torch.Tensor:
+    """Return max(0, 1 - m / k_m) (B,) for Jacobians (6, n, B)."""
+    return torch.relu(1.0 - manipulability(jacobian_rows) / threshold)

@@ -1,0 +1,77 @@
+"""
+The running cost of paper Eq 7, batched over rollouts x steps.
+
+    c = alpha_p c_pose + alpha_s c_stop + alpha_j c_joint + alpha_m c_manip
+        + alpha_c (c_self + c_scene) + alpha_v c_velocity
+
+(alpha_p is split into the pose cost's position and orientation weights.) The
+collision terms are pluggable: any callable ``term(rollout) -> (K, H)``.
+"""
+
+from typing import Callable
+
+from storm_ros.mpc.costs.joint_limits import joint_limit_cost, soft_bounds
+from storm_ros.mpc.costs.manipulability import manipulability_cost
+from storm_ros.mpc.costs.pose import PoseCost
+from storm_ros.mpc.costs.stop import stop_cost
+from storm_ros.mpc.costs.velocity import velocity_cost
+from storm_ros.mpc.rollout import Rollout
+from storm_ros.mpc.settings import MPPISettings
+from storm_ros.robot.model import RobotKinematics
+import torch
+
+CollisionTerm = Callable[[Rollout], torch.Tensor]
+
+
+class CostStack:
+    """Weighted sum of the cost terms; also reports each weighted term."""
+
+    def __init__(self, kinematics: RobotKinematics,
+                 self_collision: CollisionTerm | None = None,
+                 scene_collision: CollisionTerm | None = None):
+        self.kinematics = kinematics
+        model = kinematics.model
+        tensor = kinematics.chain.tensor
+        self.pose = PoseCost(kinematics.device, kinematics.dtype)
+        self._lower, self._upper = tensor(model.limits.lower), tensor(model.limits.upper)
+        self._velocity = tensor(model.limits.velocity)
+        self._acceleration = tensor(model.limits.acceleration)
+        self.self_collision = self_collision
+        self.scene_collision = scene_collision
+
+    def needs_spheres(self, settings: MPPISettings) -> bool:
+        """Whether a collision term will ask for sphere centres."""
+        active = self.self_collision is not None or self.scene_collision is not None
+        return active and settings.collision_weight > 0
+
+    def __call__(self, rollout: Rollout, settings: MPPISettings):
+        """Return the total cost (K, H) and the weighted terms {name: (K, H)}."""
+        k, h = rollout.shape
+        s = settings
+        kin = rollout.kinematics
+        terms = {
+            'pose': self.pose(kin.ee_pose12, s.pose_position_weight, s.pose_orientation_weight,
+                              s.orientation_axis_weights, s.position_axis_weights,
+                              s.pose_norm).view(k, h),
+        }
+        if s.stop_weight > 0:
+            terms['stop'] = s.stop_weight * stop_cost(
+                rollout.qd, rollout.time_left, s.stop_acceleration_fraction * self._acceleration)
+        if s.velocity_weight > 0:
+            terms['velocity'] = s.velocity_weight * velocity_cost(rollout.qd)
+        if s.joint_limit_weight > 0:
+            position = soft_bounds(self._lower, self._upper, s.joint_limit_margin)
+            velocity = soft_bounds(-self._velocity, self._velocity, s.joint_limit_margin)
+            terms['joint_limits'] = s.joint_limit_weight * joint_limit_cost(
+                rollout.q, rollout.qd, position, velocity)
+        if s.manipulability_weight > 0 and kin.jacobian is not None:
+            jacobian_rows = kin.jacobian.permute(1, 2, 0)
+            terms['manipulability'] = s.manipulability_weight * manipulability_cost(
+                jacobian_rows, s.manipulability_threshold).view(k, h)
+        if s.collision_weight > 0:
+            for name, term in (('self_collision', self.self_collision),
+                               ('scene_collision', self.scene_collision)):
+                if term is not None:
+                    terms[name] = s.collision_weight * term(rollout)
+        total = sum(terms.values())
+        return total, terms

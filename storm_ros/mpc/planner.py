@@ -1,0 +1,76 @@
+"""
+The planner the MPPI worker process runs: controller + collision terms + hold.
+
+``Planner.step`` plans from a joint state; with no goal yet it holds the
+current end-effector pose. Collision terms come from CollisionSettings: the
+self-collision model (storm_ros.collision) and the scene distance grid.
+"""
+
+import numpy as np
+from storm_ros.collision.factory import make_self_collision
+from storm_ros.collision.scene_grid import DistanceGrid, SceneCollisionCost
+from storm_ros.mpc.controller import MPPIController, Plan, RobotState
+from storm_ros.mpc.settings import CollisionSettings, MPPISettings
+from storm_ros.robot.model import RobotModel
+from storm_ros.robot.transforms import matrix_to_quat_xyzw
+import torch
+
+
+class Planner:
+    """MPPIController with the collision terms of CollisionSettings."""
+
+    def __init__(self, settings: MPPISettings, collision: CollisionSettings,
+                 robot: RobotModel | None = None, logger=None):
+        self.robot = robot or RobotModel.load()
+        self.collision = collision
+        self.controller = MPPIController(self.robot, settings)
+        kinematics = self.controller.kinematics
+        if collision.self_collision_model != 'none':
+            self.controller.costs.self_collision = make_self_collision(
+                collision.self_collision_model, self.robot, kinematics.device,
+                kinematics.dtype, collision.self_collision_margin,
+                fallback_to_analytic=collision.self_collision_fallback, logger=logger)
+        self.scene = SceneCollisionCost(kinematics, collision.scene_collision_margin,
+                                        collision.scene_collision_mode,
+                                        collision.scene_collision_interpolation)
+        self._apply_collision(collision)
+        self._pose = self.robot.kinematics(dtype=torch.float64)
+
+    def _apply_collision(self, collision: CollisionSettings) -> None:
+        self.collision = collision
+        self_term = self.controller.costs.self_collision
+        if self_term is not None:
+            self_term.margin = collision.self_collision_margin
+        self.scene.margin = collision.scene_collision_margin
+        self.scene.mode = collision.scene_collision_mode
+        self.scene.interpolation = collision.scene_collision_interpolation
+        active = collision.scene_collision_mode != 'off' and self.scene.grid is not None
+        self.controller.costs.scene_collision = self.scene if active else None
+
+    def update(self, settings: MPPISettings | None = None,
+               collision: CollisionSettings | None = None) -> None:
+        """Apply new settings between steps (the optimiser keeps its state)."""
+        if settings is not None:
+            self.controller.update_settings(settings)
+        if collision is not None:
+            self._apply_collision(collision)
+
+    def set_scene(self, distances: np.ndarray, lower, resolution: float,
+                  occupied: int) -> None:
+        """Use a new scene distance grid (see storm_ros.collision.scene_grid)."""
+        self.scene.set_grid(DistanceGrid(distances, np.asarray(lower, float), resolution,
+                                         occupied))
+        self._apply_collision(self.collision)
+
+    def ee_pose(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """Return the end-effector position (3,) m and quaternion (x, y, z, w) at q."""
+        result = self._pose(torch.as_tensor(np.asarray(q, float)[None]), jacobian=False,
+                            spheres=False)
+        return result.ee_position[0].numpy(), matrix_to_quat_xyzw(result.ee_rotation[0].numpy())
+
+    def step(self, stamp: float, q, qd, qdd) -> Plan:
+        """Plan from the joint state at ``stamp`` (s); hold the current pose if no goal."""
+        if self.controller.goal_position is None:
+            self.controller.set_goal(*self.ee_pose(q))
+        return self.controller.step(RobotState(np.asarray(q), np.asarray(qd), np.asarray(qdd)),
+                                    stamp)

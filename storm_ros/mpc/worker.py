@@ -1,0 +1,287 @@
+"""
+Run the MPPI controller in its own process (paper section 2: multiprocessing).
+
+The planner node's callbacks never wait on the optimiser: ``PlannerWorker``
+(in the node's process) sends small messages over a pipe (state, goal,
+settings, "new scene") and the child process answers "plan ready". The large
+arrays cross through one shared-memory block: the scene distance grid one way,
+the planned trajectory and rollouts the other. Nothing large is pickled per step.
+"""
+
+from dataclasses import asdict, dataclass
+import multiprocessing
+from multiprocessing import shared_memory
+import threading
+import time
+import traceback
+
+import numpy as np
+
+COST_TERMS = ('pose', 'stop', 'velocity', 'joint_limits', 'manipulability',
+              'self_collision', 'scene_collision')
+BEST_ROLLOUTS = 5
+
+
+@dataclass
+class PlanOutput:
+    """
+    A plan read back from the worker (numpy copies).
+
+    seq: the request it answers; time: state stamp (s); qdd (n,): command
+    acceleration; step_times (H,), mean_q/mean_qd/mean_qdd (H, n): mean
+    trajectory; best_ee_positions (5, H, 3); costs: weighted terms of the
+    cheapest rollout; total_cost; compute_time (s) of the step in the worker;
+    settings_version: the last settings update applied before this step.
+    """
+
+    seq: int
+    time: float
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    step_times: np.ndarray
+    mean_q: np.ndarray
+    mean_qd: np.ndarray
+    mean_qdd: np.ndarray
+    best_ee_positions: np.ndarray
+    costs: dict
+    total_cost: float
+    compute_time: float
+    settings_version: int
+
+
+class SharedArrays:
+    """Named numpy arrays laid out in one SharedMemory block (both processes map it)."""
+
+    def __init__(self, layout: dict[str, tuple], name: str | None = None):
+        self.layout = layout
+        sizes = {key: int(np.prod(shape)) * 8 for key, shape in layout.items()}
+        total = sum(sizes.values())
+        self.memory = (shared_memory.SharedMemory(create=True, size=total) if name is None
+                       else shared_memory.SharedMemory(name=name))
+        self.arrays = {}
+        offset = 0
+        for key, shape in layout.items():
+            self.arrays[key] = np.ndarray(shape, np.float64, self.memory.buf, offset)
+            offset += sizes[key]
+
+    def __getitem__(self, key: str) -> np.ndarray:
+        return self.arrays[key]
+
+    def close(self, unlink: bool = False) -> None:
+        self.arrays.clear()
+        self.memory.close()
+        if unlink:
+            self.memory.unlink()
+
+
+def shared_layout(dof: int, max_horizon: int, max_grid_voxels: int) -> dict:
+    """Return the shared-memory layout for a robot with dof joints."""
+    return {
+        'state': (1 + 3 * dof,),
+        'qdd': (dof,), 'horizon': (1,), 'step_times': (max_horizon,),
+        'mean_q': (max_horizon, dof), 'mean_qd': (max_horizon, dof),
+        'mean_qdd': (max_horizon, dof), 'best_ee': (BEST_ROLLOUTS, max_horizon, 3),
+        'costs': (len(COST_TERMS) + 1,), 'grid_header': (7,), 'grid': (max_grid_voxels,),
+    }
+
+
+class PlannerWorker:
+    """
+    Handle to the planner process, used from the node's process.
+
+    settings: MPPISettings; collision: CollisionSettings. Call ``start()``,
+    then ``set_goal``/``request``; ``receive(timeout)`` returns a PlanOutput, an
+    error string, or None. ``request`` and ``receive`` may run on different
+    threads (the node's executor and its plan receiver).
+    """
+
+    def __init__(self, settings, collision, max_horizon: int = 200,
+                 max_grid_voxels: int = 2_000_000, threads: int = 0):
+        from storm_ros.robot.model import RobotModel
+        self.dof = RobotModel.load().dof
+        self.layout = shared_layout(self.dof, max_horizon, max_grid_voxels)
+        self.shared = SharedArrays(self.layout)
+        context = multiprocessing.get_context('spawn')
+        self._pipe, child = context.Pipe()
+        self.process = context.Process(
+            target=_worker_main, name='mppi_worker', daemon=True,
+            args=(child, self.shared.memory.name, self.layout, type(settings), asdict(settings),
+                  type(collision), asdict(collision), threads))
+        self._seq = 0
+        self.settings_version = 0
+        self.busy_with = None
+        self._pending = None
+        self._lock = threading.Lock()
+
+    def start(self, timeout: float = 120.0) -> None:
+        """Start the process and wait until its controller is built."""
+        self.process.start()
+        if not self._pipe.poll(timeout):
+            raise RuntimeError('planner worker did not start in time')
+        try:
+            reply = self._pipe.recv()
+        except EOFError:
+            reply = ('failed', f'exit code {self.process.exitcode}')
+        if reply[0] != 'ready':
+            raise RuntimeError(f'planner worker failed to start: {reply[1]}')
+
+    def alive(self) -> bool:
+        return self.process.is_alive()
+
+    def set_goal(self, position, quaternion_xyzw) -> None:
+        self._pipe.send(('goal', [float(v) for v in position],
+                         [float(v) for v in quaternion_xyzw]))
+
+    def update_settings(self, settings=None, collision=None) -> int:
+        """Send new settings, applied before the worker's next step; return their version."""
+        self.settings_version += 1
+        self._pipe.send(('settings', self.settings_version,
+                         None if settings is None else asdict(settings),
+                         None if collision is None else asdict(collision)))
+        return self.settings_version
+
+    def set_scene(self, grid) -> None:
+        """Copy a DistanceGrid into shared memory and tell the worker."""
+        size = grid.distances.size
+        if size > self.layout['grid'][0]:
+            raise ValueError(f'scene grid of {size} voxels exceeds the shared buffer')
+        with self._lock:
+            if self.busy_with is not None:
+                self._pending = grid  # the worker may be reading the grid: copy after its reply
+                return
+            self._pending = None
+        self.shared['grid'][:size] = grid.distances.ravel()
+        self.shared['grid_header'][:] = [*grid.distances.shape, *grid.lower, grid.resolution]
+        self._pipe.send(('scene', grid.occupied))
+
+    def request(self, stamp: float, q, qd, qdd) -> int | None:
+        """Ask for a plan from this state; return its seq, or None if still busy."""
+        with self._lock:
+            if self.busy_with is not None:
+                return None
+            self._seq += 1
+            self.busy_with = self._seq
+        self.shared['state'][:] = np.concatenate([[stamp], q, qd, qdd])
+        self._pipe.send(('step', self._seq))
+        return self._seq
+
+    def receive(self, timeout: float):
+        """Wait up to timeout s for the worker; return a PlanOutput, an error text, or None."""
+        if not self._pipe.poll(timeout):
+            return None
+        try:
+            reply = self._pipe.recv()
+        except EOFError:
+            reply = ('error', f'planner worker exited (code {self.process.exitcode})')
+        plan = None if reply[0] == 'error' else self._read_plan(*reply[1:])
+        with self._lock:
+            self.busy_with = None
+            grid, self._pending = self._pending, None
+        if grid is not None:
+            self.set_scene(grid)
+        return reply[1] if plan is None else plan
+
+    def _read_plan(self, seq: int, compute_time: float, version: int) -> PlanOutput:
+        s = self.shared
+        n = self.dof
+        h = int(s['horizon'][0])
+        state = s['state'].copy()
+        costs = s['costs']
+        return PlanOutput(
+            seq=seq, time=float(state[0]), q=state[1:1 + n], qd=state[1 + n:1 + 2 * n],
+            qdd=s['qdd'].copy(), step_times=s['step_times'][:h].copy(),
+            mean_q=s['mean_q'][:h].copy(), mean_qd=s['mean_qd'][:h].copy(),
+            mean_qdd=s['mean_qdd'][:h].copy(), best_ee_positions=s['best_ee'][:, :h].copy(),
+            costs={name: float(v) for name, v in zip(COST_TERMS, costs) if not np.isnan(v)},
+            total_cost=float(costs[-1]), compute_time=compute_time, settings_version=version)
+
+    def close(self, timeout: float = 5.0) -> None:
+        """Stop the process and release the shared memory."""
+        if self.process.is_alive():
+            try:
+                self._pipe.send(('stop',))
+            except (BrokenPipeError, OSError):
+                pass
+            self.process.join(timeout)
+            if self.process.is_alive():
+                self.process.terminate()
+                self.process.join(timeout)
+        self._pipe.close()
+        self.shared.close(unlink=True)
+
+
+def _worker_main(pipe, memory_name, layout, settings_cls, settings_values, collision_cls,
+                 collision_values, threads) -> None:
+    """Child process: build the controller, then serve messages until 'stop'."""
+    shared = SharedArrays(layout, memory_name)
+    try:
+        from storm_ros.mpc.planner import Planner
+        from storm_ros.runtime import configure_torch
+
+        configure_torch(threads or None)
+        planner = Planner(settings_cls(**settings_values), collision_cls(**collision_values))
+    except Exception:  # report any start-up failure to the node instead of dying silently
+        pipe.send(('failed', traceback.format_exc()))
+        shared.close()
+        return
+    pipe.send(('ready',))
+    version = [0]
+    try:
+        while True:
+            message = pipe.recv()
+            kind = message[0]
+            if kind == 'stop':
+                break
+            try:
+                reply = _handle(planner, shared, message, settings_cls, collision_cls, version)
+            except Exception as exc:  # keep serving: the node logs it and keeps its last plan
+                reply = ('error', f'{type(exc).__name__}: {exc}')
+            if reply is not None:
+                pipe.send(reply)
+    except (EOFError, KeyboardInterrupt):
+        pass
+    finally:
+        shared.close()
+
+
+def _handle(planner, shared, message, settings_cls, collision_cls, version):
+    kind = message[0]
+    if kind == 'goal':
+        planner.controller.set_goal(message[1], message[2])
+        return None
+    if kind == 'settings':
+        _, version[0], settings, collision = message
+        planner.update(settings_cls(**settings) if settings else None,
+                       collision_cls(**collision) if collision else None)
+        return None
+    if kind == 'scene':
+        header = shared['grid_header']
+        shape = tuple(int(v) for v in header[:3])
+        distances = shared['grid'][:int(np.prod(shape))].reshape(shape).astype(np.float32)
+        planner.set_scene(distances, header[3:6].copy(), float(header[6]), int(message[1]))
+        return None
+    if kind == 'step':
+        state = shared['state']
+        n = (len(state) - 1) // 3
+        start = time.perf_counter()
+        plan = planner.step(float(state[0]), state[1:1 + n], state[1 + n:1 + 2 * n],
+                            state[1 + 2 * n:])
+        _write_plan(shared, plan)
+        return ('plan', message[1], time.perf_counter() - start, version[0])
+    raise ValueError(f'unknown message {kind!r}')
+
+
+def _write_plan(shared, plan) -> None:
+    h = len(plan.step_times)
+    shared['qdd'][:] = plan.qdd
+    shared['horizon'][0] = h
+    shared['step_times'][:h] = plan.step_times
+    shared['mean_q'][:h] = plan.mean_q
+    shared['mean_qd'][:h] = plan.mean_qd
+    shared['mean_qdd'][:h] = plan.mean_qdd
+    best = plan.best_ee_positions
+    shared['best_ee'][:] = np.nan
+    shared['best_ee'][:len(best), :h] = best
+    shared['costs'][:] = [plan.costs.get(name, np.nan) for name in COST_TERMS] + [
+        plan.total_cost]

@@ -1,0 +1,331 @@
+"""
+``mppi_planner``: STORM's MPPI at 100 Hz, the controller in a worker process.
+
+Every filtered joint state whose stamp reaches the next control tick (a
+multiple of control_period on the ROS clock, so sim time works) is sent to the
+worker; its plan is published as /storm/command stamped with that state's
+stamp (the lockstep simulator waits for exactly that). Goals arrive on
+/goal_pose (validated; a bad goal is refused and the last good one stays);
+until the first goal the arm holds its pose. Without a filtered state for
+stale_state_timeout the node stops commanding (the controller's watchdog
+brakes) and says so; it resumes by itself.
+"""
+
+from collections import deque
+from dataclasses import dataclass
+import math
+import threading
+import time
+
+from builtin_interfaces.msg import Duration
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Point, PoseStamped
+import numpy as np
+from rclpy.node import Node
+from sensor_msgs.msg import JointState, PointCloud2
+from std_msgs.msg import ColorRGBA
+from storm_ros.collision.scene_grid import DistanceGrid
+from storm_ros.mpc.goal import GoalError, validate_goal
+from storm_ros.mpc.settings import (
+    CollisionSettings, MPPISettings, PLANNER_FILE, PLANNER_NODE)
+from storm_ros.mpc.worker import PlannerWorker
+from storm_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC, FaultReporter
+from storm_ros.nodes.launch import run_node
+from storm_ros.nodes.messages import (
+    arrays_to_pose, cloud_to_xyz, joint_state_arrays, pose_to_arrays, seconds_to_stamp,
+    stamp_to_seconds)
+from storm_ros.nodes.parameters import SettingsParameters
+from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
+from storm_ros.robot.model import RobotModel
+from storm_ros.robot.transforms import matrix_to_quat_xyzw, quaternion_error_percent
+from storm_ros.settings import load_settings, setting
+import torch
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+from visualization_msgs.msg import Marker, MarkerArray
+
+
+@dataclass(frozen=True)
+class PlannerNodeSettings:
+    """Node-level settings of mppi_planner (the controller's are MPPISettings)."""
+
+    base_frame: str = setting('frame of goals, commands and markers', read_only=True)
+    stale_state_timeout: float = setting('stop commanding after this long without a '
+                                         'filtered state (s)', 0.001, 10.0)
+    shoulder_link: str = setting('link whose origin is the centre of the reachable sphere',
+                                 read_only=True)
+    max_reach: float = setting('goals farther than this from the shoulder are refused (m)',
+                               0.1, 5.0)
+    markers_period: float = setting('period of /storm/rollouts (s)', 0.01, 10.0)
+    diagnostics_period: float = setting('period of the controller diagnostics (s)',
+                                        0.01, 10.0)
+    worker_threads: int = setting('torch threads of the worker process (0: torch default)',
+                                  0, 64, read_only=True)
+
+    @classmethod
+    def defaults(cls) -> 'PlannerNodeSettings':
+        """Read the defaults from config/planner.yaml."""
+        return load_settings(cls, PLANNER_FILE, PLANNER_NODE)
+
+
+def seconds_to_duration(seconds: float) -> Duration:
+    nanoseconds = int(round(seconds * 1e9))
+    return Duration(sec=nanoseconds // 1_000_000_000, nanosec=nanoseconds % 1_000_000_000)
+
+
+class MPPIPlannerNode(Node):
+    """Thin rclpy wrapper around one PlannerWorker (the MPPI controller's process)."""
+
+    def __init__(self):
+        super().__init__(PLANNER_NODE)
+        self.robot = RobotModel.load()
+        self.names = self.robot.joint_names
+        self.reporter = FaultReporter(self)
+        self.options = SettingsParameters(self, PlannerNodeSettings.defaults())
+        self.mppi = SettingsParameters(self, MPPISettings.defaults(),
+                                       on_change=self._on_mppi_settings)
+        self.collision = SettingsParameters(self, CollisionSettings.defaults(),
+                                            on_change=self._on_collision_settings)
+        self._kinematics = self.robot.kinematics(dtype=torch.float64)
+        self._shoulder = self._kinematics.link_poses(
+            torch.zeros(1, self.robot.dof, dtype=torch.float64),
+            [self.options.current.shoulder_link])[1][0, 0].numpy()
+
+        self.worker = PlannerWorker(self.mppi.current, self.collision.current,
+                                    threads=self.options.current.worker_threads)
+        self.get_logger().info('starting the MPPI worker process')
+        self.worker.start()
+        self._lock = threading.Lock()
+        self._goal = None
+        self._next_tick = -math.inf
+        self._last_state_stamp = None
+        self._last_qdd = np.zeros(self.robot.dof)
+        self._compute_times = deque(maxlen=200)
+        self._plan_stamps = deque(maxlen=200)
+        self._last_plan = None
+        self._last_markers = -math.inf
+        self._settings_applied_at = {}
+        self._stale = False
+        self._running = True
+
+        self.command_publisher = self.create_publisher(JointTrajectory, '/storm/command',
+                                                       RELIABLE)
+        self.ee_publisher = self.create_publisher(PoseStamped, '/storm/ee_pose', RELIABLE)
+        self.marker_publisher = self.create_publisher(MarkerArray, '/storm/rollouts', RELIABLE)
+        self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
+                                                           RELIABLE)
+        self.create_subscription(JointState, '/storm/joint_states_filtered', self._on_state,
+                                 SENSOR)
+        self.create_subscription(PoseStamped, '/goal_pose', self._on_goal, RELIABLE)
+        self.create_subscription(PointCloud2, '/storm/scene_points', self._on_scene, LATCHED)
+        self.create_timer(self.options.current.stale_state_timeout / 2, self._check_stale)
+        self.create_timer(self.options.current.diagnostics_period, self._publish_diagnostics)
+        self._receiver = threading.Thread(target=self._receive_plans, daemon=True)
+        self._receiver.start()
+        self.get_logger().info('mppi_planner ready')
+
+    # Inputs.
+    def _on_mppi_settings(self, settings: MPPISettings) -> None:
+        self.worker.update_settings(settings=settings)
+
+    def _on_collision_settings(self, settings: CollisionSettings) -> None:
+        self.worker.update_settings(collision=settings)
+
+    def _on_goal(self, msg: PoseStamped) -> None:
+        options = self.options.current
+        try:
+            position, quaternion = pose_to_arrays(msg.pose)
+            position, quaternion = validate_goal(position, quaternion, msg.header.frame_id,
+                                                 options.base_frame, self._shoulder,
+                                                 options.max_reach)
+        except (ValueError, GoalError) as exc:
+            self.reporter.fault('goal', f'goal refused, keeping the previous one: {exc}')
+            return
+        with self._lock:
+            self._goal = (position, quaternion)
+        self.worker.set_goal(position, quaternion)
+        self.reporter.count('goals accepted')
+        self.get_logger().info(f'new goal: position {np.round(position, 4).tolist()}, '
+                               f'orientation {np.round(quaternion, 4).tolist()}')
+
+    def _on_state(self, msg: JointState) -> None:
+        try:
+            q, qd, _ = joint_state_arrays(msg, self.names)
+            if qd is None:
+                raise ValueError('no velocities')
+        except ValueError as exc:
+            self.reporter.fault('joint state', str(exc))
+            return
+        stamp = stamp_to_seconds(msg.header.stamp)
+        with self._lock:
+            self._last_state_stamp = stamp
+            self._last_q = q
+            if stamp + 1e-6 < self._next_tick:
+                return
+            period = self.mppi.current.control_period
+            self._next_tick = (math.floor(stamp / period + 1e-6) + 1) * period
+            qdd = self._last_qdd
+        if self.worker.request(stamp, q, qd, qdd) is None:
+            self.reporter.fault('overrun', 'planner still busy at a control tick: tick skipped',
+                                rejected=False)
+
+    def _on_scene(self, msg: PointCloud2) -> None:
+        try:
+            points = cloud_to_xyz(msg)
+        except ValueError as exc:
+            self.reporter.fault('scene cloud', f'{exc}; keeping the previous scene')
+            return
+        settings = self.collision.current
+        start = time.perf_counter()
+        grid = DistanceGrid.from_points(points, settings.scene_grid_lower,
+                                        settings.scene_grid_upper,
+                                        settings.scene_grid_resolution)
+        self.worker.set_scene(grid)
+        self.reporter.count('scene clouds')
+        self.get_logger().info(
+            f'scene grid from {len(points)} points: {grid.occupied} occupied voxels of '
+            f'{grid.distances.size}, built in {1e3 * (time.perf_counter() - start):.0f} ms')
+
+    # Outputs.
+    def _receive_plans(self) -> None:
+        while self._running:
+            result = self.worker.receive(timeout=0.1)
+            if result is None:
+                if not self.worker.alive():
+                    self.reporter.fault('worker', 'the MPPI worker process died')
+                    time.sleep(1.0)
+                continue
+            if isinstance(result, str):
+                self.reporter.fault('worker', result)
+                continue
+            self._on_plan(result)
+
+    def _on_plan(self, plan) -> None:
+        with self._lock:
+            self._last_qdd = plan.qdd
+            self._last_plan = plan
+            self._compute_times.append(plan.compute_time)
+            self._plan_stamps.append(plan.time)
+            self._settings_applied_at.setdefault(plan.settings_version, plan.time)
+            stale = self._stale
+        if stale:
+            return
+        stamp = seconds_to_stamp(plan.time)
+        self.command_publisher.publish(self._command(plan, stamp))
+        self.reporter.count('commands')
+        pose = self._ee_pose(plan.q)
+        msg = PoseStamped()
+        msg.header.stamp, msg.header.frame_id = stamp, self.options.current.base_frame
+        msg.pose = arrays_to_pose(*pose)
+        self.ee_publisher.publish(msg)
+        if plan.time - self._last_markers >= self.options.current.markers_period:
+            self._last_markers = plan.time
+            self.marker_publisher.publish(self._markers(plan, stamp))
+
+    def _command(self, plan, stamp) -> JointTrajectory:
+        msg = JointTrajectory()
+        msg.header.stamp = stamp
+        msg.header.frame_id = self.options.current.base_frame
+        msg.joint_names = list(self.names)
+        first = JointTrajectoryPoint(positions=plan.q.tolist(), velocities=plan.qd.tolist(),
+                                     accelerations=plan.qdd.tolist(),
+                                     time_from_start=seconds_to_duration(0.0))
+        points = [first]
+        next_qdd = np.vstack([plan.mean_qdd[1:], plan.mean_qdd[-1:]])
+        for t, q, qd, qdd in zip(plan.step_times, plan.mean_q, plan.mean_qd, next_qdd):
+            points.append(JointTrajectoryPoint(positions=q.tolist(), velocities=qd.tolist(),
+                                               accelerations=qdd.tolist(),
+                                               time_from_start=seconds_to_duration(t)))
+        msg.points = points
+        return msg
+
+    def _ee_pose(self, q):
+        result = self._kinematics(torch.as_tensor(np.asarray(q)[None]), jacobian=False,
+                                  spheres=False)
+        return (result.ee_position[0].numpy(),
+                matrix_to_quat_xyzw(result.ee_rotation[0].numpy()))
+
+    def _markers(self, plan, stamp) -> MarkerArray:
+        frame = self.options.current.base_frame
+        markers = []
+        for i, path in enumerate(plan.best_ee_positions):
+            if np.isnan(path).any():
+                continue
+            marker = Marker(type=Marker.LINE_STRIP, action=Marker.ADD, id=i, ns='rollouts')
+            marker.header.stamp, marker.header.frame_id = stamp, frame
+            marker.scale.x = 0.004
+            marker.color = ColorRGBA(r=0.1, g=0.6, b=1.0, a=1.0 if i == 0 else 0.4)
+            marker.pose.orientation.w = 1.0
+            marker.points = [Point(x=float(p[0]), y=float(p[1]), z=float(p[2])) for p in path]
+            markers.append(marker)
+        with self._lock:
+            goal = self._goal
+        if goal is not None:
+            marker = Marker(type=Marker.ARROW, action=Marker.ADD, id=0, ns='goal')
+            marker.header.stamp, marker.header.frame_id = stamp, frame
+            marker.pose = arrays_to_pose(*goal)
+            marker.scale.x, marker.scale.y, marker.scale.z = 0.1, 0.01, 0.01
+            marker.color = ColorRGBA(r=1.0, g=0.3, b=0.1, a=1.0)
+            markers.append(marker)
+        return MarkerArray(markers=markers)
+
+    def _check_stale(self) -> None:
+        now = self.get_clock().now().nanoseconds * 1e-9
+        with self._lock:
+            last = self._last_state_stamp
+            stale = last is not None and now - last > self.options.current.stale_state_timeout
+            changed = stale != self._stale
+            self._stale = stale
+        if changed and stale:
+            self.get_logger().warning(
+                f'no filtered joint state for {now - last:.3f} s: commands stopped')
+        elif changed:
+            self.get_logger().info('filtered joint states are back: commanding again')
+
+    def _publish_diagnostics(self) -> None:
+        with self._lock:
+            plan, goal, stale = self._last_plan, self._goal, self._stale
+            times = np.array(self._compute_times) * 1e3
+            stamps = np.array(self._plan_stamps)
+            applied = dict(self._settings_applied_at)
+            q = getattr(self, '_last_q', None)
+        status = 'holding (no goal yet)' if goal is None else 'tracking goal'
+        level = DiagnosticStatus.OK
+        if stale:
+            status, level = 'stale joint state: not commanding', DiagnosticStatus.WARN
+        if not self.worker.alive():
+            status, level = 'worker process died', DiagnosticStatus.ERROR
+        values = {'status': status}
+        if len(times):
+            values['latency_median_ms'] = f'{np.median(times):.2f}'
+            values['latency_p95_ms'] = f'{np.percentile(times, 95):.2f}'
+        if len(stamps) > 1 and stamps[-1] > stamps[0]:
+            values['rate_hz'] = f'{(len(stamps) - 1) / (stamps[-1] - stamps[0]):.1f}'
+        if plan is not None:
+            values.update({f'cost_{name}': f'{value:.4g}' for name, value in plan.costs.items()})
+            values['settings_version'] = str(plan.settings_version)
+            values['settings_applied_at'] = f'{applied.get(plan.settings_version, 0.0):.3f}'
+        values['pose_position_weight'] = str(self.mppi.current.pose_position_weight)
+        if goal is not None and q is not None:
+            position, quaternion = self._ee_pose(q)
+            values['position_error_m'] = f'{np.linalg.norm(position - goal[0]):.5f}'
+            values['quaternion_error_percent'] = (
+                f'{quaternion_error_percent(quaternion, goal[1]):.4f}')
+        msg = DiagnosticArray(status=[DiagnosticStatus(
+            level=level, name=f'{self.get_fully_qualified_name()}/controller', message=status,
+            values=[KeyValue(key=k, value=v) for k, v in values.items()])])
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self.diagnostics_publisher.publish(msg)
+
+    def close(self) -> None:
+        """Stop the plan receiver and the worker process."""
+        self._running = False
+        self._receiver.join(timeout=2.0)
+        self.worker.close()
+
+
+def main(args=None) -> None:
+    run_node(MPPIPlannerNode, args)
+
+
+if __name__ == '__main__':
+    main()

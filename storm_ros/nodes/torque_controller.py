@@ -1,0 +1,349 @@
+"""
+``torque_controller``: the MuJoCo cell behind the 1 kHz Eq 8 torque controller.
+
+Subscribes /storm/command (trajectory_msgs/JointTrajectory, point 0 = desired
+state at the header stamp, joints matched by name). Publishes every physics
+step /joint_states (measured q, qd with noise, effort = applied torque) and
+/clock, the depth camera on /camera/depth/points (organised PointCloud2 in the
+camera optical frame, NaN where no return), and /diagnostics. Service
+~/reset (std_srvs/Trigger) puts the arm back at ``sim.initial_configuration``.
+
+The node owns time: every stamp it writes is simulation time. Its own ROS
+clock is never read, so ``use_sim_time`` stays false (set true, the node
+would subscribe to its own 1 kHz /clock: measured 21 % -> 45 % of a core).
+``mode: realtime`` paces the physics at 1 kHz against the wall clock;
+``mode: lockstep`` publishes the state of each control tick t_k and waits for
+a valid command stamped at or after t_k (at most ``lockstep_timeout`` of wall
+time, after which the watchdog rules) before simulating on to t_k+1.
+
+Physics runs in its own thread; ROS callbacks (commands, reset, parameter
+changes, the steady diagnostics timer) hand closures to it through a queue,
+run between physics steps, so only that thread touches the simulation. The
+timer also wakes the executor regularly, which lets run_node's SIGTERM
+handler run even when no message arrives.
+"""
+
+from dataclasses import dataclass
+import queue
+import threading
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+import numpy as np
+from rcl_interfaces.msg import SetParametersResult
+import rclpy
+from rclpy.clock import Clock as RclpyClock, ClockType
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState, PointCloud2
+from std_srvs.srv import Trigger
+from storm_ros.camera import CameraSettings, load_camera_settings
+from storm_ros.control.controller import ControllerSettings, HOLDING, TRACKING
+from storm_ros.control.reference import JointCommand
+from storm_ros.nodes.launch import run_node
+from storm_ros.nodes.messages import seconds_to_stamp, stamp_to_seconds, xyz_to_cloud
+from storm_ros.nodes.parameters import SettingsParameters
+from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
+from storm_ros.robot.model import RobotModel
+from storm_ros.settings import setting
+from storm_ros.sim.camera import DepthFrame, DepthNoiseSettings
+from storm_ros.sim.cell import file_settings, NODE_NAME, SimulatedCell
+from storm_ros.sim.pacing import Periodic, RateMeter, RealtimePacer
+from storm_ros.sim.scene import Scene
+from storm_ros.sim.simulator import parse_configuration, SimulatorSettings
+from trajectory_msgs.msg import JointTrajectory
+
+QUEUE_POLL = 0.1
+"""Longest wall time (s) the physics thread blocks without checking for shutdown."""
+
+
+@dataclass(frozen=True)
+class TorqueControllerSettings:
+    """Time mode, camera stream and diagnostics of the node."""
+
+    mode: str = setting('realtime: 1 kHz against the wall clock; lockstep: wait at every '
+                        'control tick for its command', choices=('realtime', 'lockstep'),
+                        read_only=True)
+    control_period: float = setting('control tick period of the lockstep protocol (s)',
+                                    0.001, 1.0, read_only=True)
+    lockstep_timeout: float = setting('lockstep: longest wall-clock wait for the command of a '
+                                      'tick (s)', 0.001, 3600.0)
+    camera_mode: str = setting('stream: clouds at camera_rate; latched: one transient-local '
+                               'cloud after start-up and each reset; disabled',
+                               choices=('stream', 'latched', 'disabled'), read_only=True)
+    camera_rate: float = setting('stream: clouds per second of simulation time (Hz)',
+                                 0.1, 100.0)
+    diagnostics_period: float = setting('period of /diagnostics (s of steady wall time)',
+                                        0.01, 10.0, read_only=True)
+
+
+def trajectory_command(msg: JointTrajectory, names: list[str]) -> JointCommand:
+    """
+    Return point 0 of a command as a JointCommand with joints in ``names`` order.
+
+    Its time is header.stamp + time_from_start; empty velocities or
+    accelerations read as zeros. Raises ValueError (one line) for missing,
+    unknown or repeated joints, wrong lengths, no points or non-finite values.
+    """
+    index = {name: i for i, name in enumerate(msg.joint_names)}
+    unknown = sorted(set(index) - set(names))
+    missing = [name for name in names if name not in index]
+    if unknown or missing or len(index) != len(msg.joint_names):
+        raise ValueError(f'joint names: missing {missing}, unknown {unknown}, '
+                         f'{len(msg.joint_names) - len(index)} repeated')
+    if not msg.points:
+        raise ValueError('no trajectory points')
+    point = msg.points[0]
+    order = [index[name] for name in names]
+    arrays = []
+    for field in ('positions', 'velocities', 'accelerations'):
+        values = np.asarray(getattr(point, field), float)
+        if values.size == 0 and field != 'positions':
+            values = np.zeros(len(names))
+        elif values.shape != (len(names),):
+            raise ValueError(f'point 0 has {values.size} {field} for {len(names)} joints')
+        arrays.append(values[order])
+    stamp = stamp_to_seconds(msg.header.stamp) + stamp_to_seconds(point.time_from_start)
+    return JointCommand(stamp, *arrays)
+
+
+class TorqueControllerNode(Node):
+    """Thin rclpy wrapper around one SimulatedCell, stepped by a physics thread."""
+
+    def __init__(self):
+        super().__init__(NODE_NAME, parameter_overrides=[Parameter('use_sim_time', value=False)])
+        self.add_on_set_parameters_callback(self._refuse_sim_time)
+        self.robot = RobotModel.load()
+        self._actions = queue.SimpleQueue()
+        self._stop = threading.Event()
+        self._declare_parameters()
+        self.settings = self._node_params.current
+        simulator_settings = self._sim_params.current
+        self.cell = SimulatedCell(
+            self.robot, Scene.load(simulator_settings.scene_file), simulator_settings,
+            self._controller_params.current, self._camera_params.current,
+            self._depth_params.current, self.settings.control_period, self._on_transition)
+        self._joint_state = JointState(name=self.robot.joint_names)
+        self._clock_msg = Clock()
+        self._state_pub = self.create_publisher(JointState, '/joint_states', SENSOR)
+        self._clock_pub = self.create_publisher(Clock, '/clock', RELIABLE)
+        self._diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', RELIABLE)
+        camera_mode = self.settings.camera_mode
+        self._cloud_pub = None if camera_mode == 'disabled' else self.create_publisher(
+            PointCloud2, '/camera/depth/points', LATCHED if camera_mode == 'latched' else SENSOR)
+        self.create_subscription(JointTrajectory, '/storm/command', self._on_command, RELIABLE)
+        self.create_service(Trigger, '~/reset', self._on_reset)
+        self._meter = RateMeter()
+        self._physics_steps = 0
+        self._lockstep_timeouts = 0
+        self._wait_started = None
+        self._camera_ms = float('nan')
+        self._pacer = RealtimePacer(self.cell.simulator.timestep)
+        self._camera_due = Periodic()
+        self.create_timer(self.settings.diagnostics_period,
+                          lambda: self._queue(self._publish_diagnostics),
+                          clock=RclpyClock(clock_type=ClockType.STEADY_TIME))
+        self._thread = threading.Thread(target=self._run, name='physics', daemon=True)
+        self._thread.start()
+        self.get_logger().info(
+            f'{self.settings.mode} simulation, control period {self.settings.control_period} s, '
+            f'camera {self.settings.camera_mode} ({self.cell.camera.rows}x'
+            f'{self.cell.camera.cols} rays), watchdog {self.cell.controller.state}')
+
+    def _declare_parameters(self) -> None:
+        def check_simulator(settings: SimulatorSettings):
+            parse_configuration(settings.initial_configuration, self.robot)
+
+        def check_controller(settings: ControllerSettings):
+            if len(settings.kp) != self.robot.dof:
+                raise ValueError(f'kp and kd need {self.robot.dof} values')
+
+        self._node_params = SettingsParameters(
+            self, file_settings(TorqueControllerSettings, ''), on_change=self._on_node_settings)
+        self._sim_params = SettingsParameters(
+            self, file_settings(SimulatorSettings, 'sim.'), 'sim.',
+            lambda s: self._queue(self.cell.simulator.configure, s), check_simulator)
+        self._controller_params = SettingsParameters(
+            self, file_settings(ControllerSettings, 'controller.'), 'controller.',
+            lambda s: self._queue(self.cell.controller.configure, s), check_controller)
+        self._camera_params = SettingsParameters(
+            self, load_camera_settings(), 'camera.', self._on_camera_settings)
+        self._depth_params = SettingsParameters(
+            self, file_settings(DepthNoiseSettings, 'depth.'), 'depth.', self._on_camera_settings)
+
+    def _refuse_sim_time(self, params: list[Parameter]) -> SetParametersResult:
+        if any(p.name == 'use_sim_time' and p.value for p in params):
+            reason = 'use_sim_time stays false: this node is the clock source'
+            self.get_logger().error(f'parameter change refused: {reason}')
+            return SetParametersResult(successful=False, reason=reason)
+        return SetParametersResult(successful=True)
+
+    def _queue(self, function, *args) -> None:
+        self._actions.put(lambda: function(*args))
+
+    def _on_node_settings(self, settings: TorqueControllerSettings) -> None:
+        self.settings = settings
+
+    def _on_camera_settings(self, _) -> None:
+        self._queue(self.cell.camera.configure, self._camera_params.current,
+                    self._depth_params.current)
+
+    def _on_transition(self, state: str, message: str) -> None:
+        text = f'watchdog {state}: {message}'
+        if state == TRACKING:
+            self.get_logger().info(text)
+        else:
+            self.get_logger().warning(text)
+
+    def _on_command(self, msg: JointTrajectory) -> None:
+        try:
+            command = trajectory_command(msg, self.robot.joint_names)
+        except ValueError as exc:
+            self._queue(self.cell.reject, str(exc))
+            return
+        self._queue(self.cell.submit, command)
+
+    def _on_reset(self, request: Trigger.Request, response: Trigger.Response):
+        done = threading.Event()
+
+        def reset():
+            self.cell.reset()
+            self._publish_state()
+            self._publish_latched_cloud()
+            done.set()
+
+        self._actions.put(reset)
+        response.success = done.wait(10.0)
+        configuration = self._sim_params.current.initial_configuration
+        response.message = (f'reset to {configuration} at {self.cell.time:.3f} s'
+                            if response.success else 'reset not done within 10 s')
+        return response
+
+    def close(self) -> None:
+        """Stop the physics thread (called by run_node before the node is destroyed)."""
+        self._stop.set()
+        self._actions.put(lambda: None)
+        self._thread.join(5.0)
+
+    def _run(self) -> None:
+        try:
+            self._publish_state()
+            self._publish_latched_cloud()
+            self._meter.restart(self._physics_steps, self.cell.time)
+            self._pacer.start(self.cell.time)
+            loop = self._lockstep if self.settings.mode == 'lockstep' else self._realtime
+            while not self._stop.is_set():
+                loop()
+        except Exception as exc:  # noqa: B902 - log, then end the process, never hang
+            if self._stop.is_set() or not rclpy.ok(context=self.context):
+                return
+            self.get_logger().fatal(f'physics thread failed: {exc!r}; shutting down')
+            self.context.try_shutdown()
+            raise
+
+    def _apply_queued(self, timeout: float) -> None:
+        """Run the queued actions, waiting up to timeout (s) for the first."""
+        try:
+            action = self._actions.get(timeout=timeout) if timeout > 0 else (
+                self._actions.get_nowait())
+        except queue.Empty:
+            return
+        while True:
+            action()
+            try:
+                action = self._actions.get_nowait()
+            except queue.Empty:
+                return
+
+    def _lockstep(self) -> None:
+        cell = self.cell
+        self._apply_queued(0.0)
+        if cell.at_tick() and not cell.command_ready():
+            if self._wait_started is None or self._wait_started[0] != cell.time:
+                self._wait_started = (cell.time, time.monotonic())
+            remaining = self._wait_started[1] + self.settings.lockstep_timeout - time.monotonic()
+            if remaining > 0:
+                self._apply_queued(min(remaining, QUEUE_POLL))
+                return
+            self._lockstep_timeouts += 1
+        self._advance()
+
+    def _realtime(self) -> None:
+        for _ in range(self._pacer.due(self.cell.time)):
+            self._apply_queued(0.0)
+            self._advance()
+        self._apply_queued(min(self._pacer.wait(self.cell.time), QUEUE_POLL))
+
+    def _advance(self) -> None:
+        cell = self.cell
+        cell.step()
+        self._physics_steps += 1
+        self._publish_state()
+        if self.settings.camera_mode == 'stream' and self._camera_due.due(
+                cell.time, 1.0 / self.settings.camera_rate):
+            self._publish_cloud(self._render())
+
+    def _publish_state(self) -> None:
+        cell = self.cell
+        stamp = seconds_to_stamp(cell.time)
+        position, velocity = cell.simulator.measure()
+        msg = self._joint_state
+        msg.header.stamp = stamp
+        msg.position, msg.velocity = position.tolist(), velocity.tolist()
+        msg.effort = cell.simulator.torque.tolist()
+        self._state_pub.publish(msg)
+        self._clock_msg.clock = stamp
+        self._clock_pub.publish(self._clock_msg)
+
+    def _render(self) -> DepthFrame:
+        start = time.perf_counter()
+        frame = self.cell.render()
+        self._camera_ms = (time.perf_counter() - start) * 1e3
+        return frame
+
+    def _publish_latched_cloud(self) -> None:
+        if self.settings.camera_mode == 'latched':
+            self._publish_cloud(self._render())
+
+    def _publish_cloud(self, frame: DepthFrame) -> None:
+        camera: CameraSettings = self._camera_params.current
+        msg = xyz_to_cloud(frame.points, camera.frame_id, seconds_to_stamp(self.cell.time))
+        msg.height, msg.width = frame.rows, frame.cols
+        msg.row_step = msg.point_step * frame.cols
+        msg.is_dense = False
+        self._cloud_pub.publish(msg)
+
+    def _publish_diagnostics(self) -> None:
+        cell = self.cell
+        rate, factor = self._meter.read(self._physics_steps, cell.time)
+        controller, contacts = cell.controller, cell.contacts
+        values = {
+            'mode': self.settings.mode, 'sim_time': f'{cell.time:.3f}',
+            'physics_rate_hz': f'{rate:.1f}', 'real_time_factor': f'{factor:.3f}',
+            'watchdog_state': controller.state, 'watchdog_cause': controller.cause,
+            'obstacle_contacts': contacts.obstacle, 'self_contacts': contacts.self_collision,
+            'lockstep_timeouts': self._lockstep_timeouts,
+            'realtime_dropped_s': f'{self._pacer.dropped:.3f}',
+            'camera_render_ms': f'{self._camera_ms:.2f}',
+            **{f'{key}_steps' if 'contact' in key else f'commands_{key}': value
+               for key, value in sorted(cell.counters.items())}}
+        fault = contacts.total > 0 or (controller.state != TRACKING and not (
+            controller.state == HOLDING and controller.cause == 'reset'))
+        status = DiagnosticStatus(
+            level=DiagnosticStatus.WARN if fault else DiagnosticStatus.OK,
+            name=f'{self.get_fully_qualified_name()}: simulator', hardware_id='mujoco',
+            message=f'watchdog {controller.state}: {controller.cause}',
+            values=[KeyValue(key=key, value=str(value)) for key, value in values.items()])
+        msg = DiagnosticArray(status=[status])
+        msg.header.stamp = seconds_to_stamp(cell.time)
+        self._diagnostics_pub.publish(msg)
+
+
+def main(args=None) -> None:
+    """Run the torque_controller node until shutdown."""
+    run_node(TorqueControllerNode, args)
+
+
+if __name__ == '__main__':
+    main()

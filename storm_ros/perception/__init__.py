@@ -1,0 +1,1 @@
+"""Point-cloud perception: scene cloud filtering and robot-body masking (ROS-free)."""

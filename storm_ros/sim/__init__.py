@@ -1,0 +1,1 @@
+"""MuJoCo simulation of the Panda cell: scene, model, simulator, depth camera (no ROS)."""

@@ -1,0 +1,144 @@
+"""
+The simulated cell on one clock: MuJoCo arm, Eq 8 torque controller, depth camera.
+
+The core object of the torque_controller node (no ROS). Each ``step()``
+computes the torque for the current state from the held command and advances
+the physics by 1 ms. Control ticks are the multiples of ``control_period``; in
+lockstep the node calls ``step()`` at a tick only once ``command_ready()`` (or
+its wall-clock timeout has passed). A reset moves time on to the next tick, so
+every state the planner sees after it is stamped after the reset.
+"""
+
+from collections import Counter
+import math
+
+from storm_ros.camera import CameraSettings, load_camera_settings
+from storm_ros.control.controller import (
+    ACCEPTED, ControllerSettings, REJECTED, STALE, TIME_TOLERANCE, TorqueController)
+from storm_ros.control.reference import JointCommand
+from storm_ros.robot.model import RobotModel
+from storm_ros.settings import load_settings, parameter_file_values
+from storm_ros.sim.camera import DepthCamera, DepthFrame, DepthNoiseSettings
+from storm_ros.sim.scene import Scene
+from storm_ros.sim.simulator import (
+    ContactCounts, parse_configuration, Simulator, SimulatorSettings)
+
+PARAMETER_FILE = 'config/torque_controller.yaml'
+NODE_NAME = 'torque_controller'
+
+
+class SimulatedCell:
+    """
+    Simulator + TorqueController + DepthCamera stepped together at 1 ms.
+
+    ``counters`` counts since start-up the commands by outcome ('accepted',
+    'stale', 'rejected') and the physics steps with robot contacts
+    ('obstacle_contact', 'self_contact').
+    """
+
+    def __init__(self, robot: RobotModel, scene: Scene, simulator_settings: SimulatorSettings,
+                 controller_settings: ControllerSettings, camera_settings: CameraSettings,
+                 noise_settings: DepthNoiseSettings, control_period: float,
+                 on_transition=None):
+        self.robot = robot
+        self.simulator = Simulator(robot, scene, simulator_settings)
+        self.controller = TorqueController(robot.limits, controller_settings,
+                                           self.simulator.timestep, on_transition)
+        self.camera = DepthCamera(self.simulator.model, camera_settings, noise_settings,
+                                  self.simulator.rng)
+        self.steps_per_tick = round(control_period / self.simulator.timestep)
+        if self.steps_per_tick < 1 or not math.isclose(
+                self.steps_per_tick * self.simulator.timestep, control_period):
+            raise ValueError(f'control_period {control_period} s is not a whole number of '
+                             f'{self.simulator.timestep} s physics steps')
+        self.counters = Counter(dict.fromkeys(
+            (ACCEPTED, STALE, REJECTED, 'obstacle_contact', 'self_contact'), 0))
+        self.contacts = ContactCounts(0, 0)
+        self.reset()
+
+    @classmethod
+    def from_files(cls, robot: RobotModel | None = None, on_transition=None,
+                   **settings) -> 'SimulatedCell':
+        """
+        Build the cell from config/torque_controller.yaml and config/camera.yaml.
+
+        settings: replacements by name: simulator (SimulatorSettings),
+        controller (ControllerSettings), camera (CameraSettings), noise
+        (DepthNoiseSettings), control_period (float, s).
+        """
+        defaults = {
+            'simulator': lambda: file_settings(SimulatorSettings, 'sim.'),
+            'controller': lambda: file_settings(ControllerSettings, 'controller.'),
+            'camera': load_camera_settings,
+            'noise': lambda: file_settings(DepthNoiseSettings, 'depth.'),
+            'control_period': lambda: parameter_file_values(PARAMETER_FILE,
+                                                            NODE_NAME)['control_period']}
+        unknown = sorted(set(settings) - set(defaults))
+        if unknown:
+            raise ValueError(f'unknown cell settings {unknown}')
+        values = {key: settings[key] if key in settings else make()
+                  for key, make in defaults.items()}
+        simulator = values['simulator']
+        return cls(robot or RobotModel.load(), Scene.load(simulator.scene_file), simulator,
+                   values['controller'], values['camera'], values['noise'],
+                   values['control_period'], on_transition)
+
+    @property
+    def time(self) -> float:
+        """Return the simulation clock in seconds."""
+        return self.simulator.time
+
+    def at_tick(self) -> bool:
+        """Whether the current time is a control tick."""
+        return self.simulator.steps % self.steps_per_tick == 0
+
+    def command_ready(self) -> bool:
+        """Whether a valid command stamped at or after the current time is held."""
+        command = self.controller.command
+        return command is not None and command.stamp >= self.time - TIME_TOLERANCE
+
+    def submit(self, command: JointCommand) -> str:
+        """Hand a command to the controller; return its outcome (controller.submit)."""
+        outcome = self.controller.submit(self.time, command)
+        self.counters[outcome] += 1
+        return outcome
+
+    def reject(self, reason: str) -> None:
+        """Brake for an invalid command (reason: one line)."""
+        self.counters[REJECTED] += 1
+        self.controller.reject(self.time, reason)
+
+    def reset(self, q=None) -> None:
+        """
+        Put the arm at rest at q (n,) rad (default: the initial configuration).
+
+        Time moves on to the next control tick (it never goes back); the
+        controller holds q and ignores commands stamped before the reset.
+        """
+        if q is None:
+            q = parse_configuration(self.simulator.settings.initial_configuration, self.robot)
+        steps = self.simulator.steps
+        next_tick = (steps // self.steps_per_tick + 1) * self.steps_per_tick if steps else 0
+        self.simulator.reset(q, next_tick)
+        self.controller.reset(self.time, q, self.simulator.bias())
+        self.simulator.torque = self.controller.torque.copy()
+        self.contacts = self.simulator.contacts()
+
+    def step(self) -> None:
+        """Apply the torque law to the current state and advance the physics by one step."""
+        sim = self.simulator
+        tau = self.controller.compute(self.time, sim.data.qpos, sim.data.qvel,
+                                      sim.mass_matrix(), sim.bias())
+        sim.step(tau)
+        self.contacts = sim.contacts()
+        self.counters['obstacle_contact'] += self.contacts.obstacle > 0
+        self.counters['self_contact'] += self.contacts.self_collision > 0
+
+    def render(self) -> DepthFrame:
+        """Render the depth camera at the current state."""
+        return self.camera.render(self.simulator.data)
+
+
+def file_settings(cls, prefix: str = ''):
+    """Return settings ``cls`` from the torque_controller parameter file (names under prefix)."""
+    return load_settings(cls, PARAMETER_FILE, NODE_NAME, prefix)

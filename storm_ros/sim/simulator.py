@@ -1,0 +1,153 @@
+"""
+MuJoCo simulation of the Panda cell at 1 ms: true state, noisy measurement, contacts.
+
+The arm is torque-driven: ``step(tau)`` applies joint torques (n,) Nm for one
+physics step. Between steps the model holds the dynamics of the current state
+(MuJoCo mj_step1 done), so ``mass_matrix()`` and ``bias()`` are those of
+``position``/``velocity``, as a torque law at that instant needs them.
+Time is counted in whole steps, so stamps are exact multiples of 1 ms.
+"""
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from storm_ros.robot.model import RobotModel
+from storm_ros.settings import setting
+from storm_ros.sim.model import build_model, PHYSICS_TIMESTEP
+from storm_ros.sim.scene import Scene
+
+
+@dataclass(frozen=True)
+class SimulatorSettings:
+    """Model and measurement settings of the simulator."""
+
+    scene_file: str = setting('scene file (absolute, or relative to the package share)',
+                              read_only=True)
+    rotor_inertia: list[float] = setting('rotor inertia (MuJoCo armature) per joint (kg m^2)',
+                                         0.0, 10.0, read_only=True)
+    initial_configuration: str = setting(
+        'configuration of start-up and ~/reset: a named configuration of config/robot.yaml '
+        "(e.g. 'ready') or one number per joint (rad), separated by spaces or commas")
+    position_noise: float = setting('standard deviation of measured joint positions (rad)',
+                                    0.0, 0.1)
+    velocity_noise: float = setting('standard deviation of measured joint velocities (rad/s)',
+                                    0.0, 1.0)
+    noise_seed: int = setting('seed of the measurement and camera noise', 0, 2**31 - 1,
+                              read_only=True)
+
+
+def parse_configuration(text: str, robot: RobotModel) -> np.ndarray:
+    """
+    Return the configuration (n,) rad named by ``text``.
+
+    ``text`` is a named configuration of the robot model or n numbers separated
+    by spaces or commas; raises ValueError unless it is inside the joint limits.
+    """
+    if text in robot.named_configurations:
+        return robot.named_configurations[text].copy()
+    try:
+        q = np.array([float(item) for item in text.replace(',', ' ').split()])
+    except ValueError:
+        q = np.zeros(0)
+    if q.shape != (robot.dof,) or not np.all(np.isfinite(q)):
+        raise ValueError(f'configuration {text!r} is neither one of '
+                         f'{sorted(robot.named_configurations)} nor {robot.dof} numbers')
+    if not robot.limits.within_position(q):
+        raise ValueError(f'configuration {text!r} is outside the joint limits')
+    return q
+
+
+@dataclass(frozen=True)
+class ContactCounts:
+    """Active contacts of one state: robot against scene objects, robot against itself."""
+
+    obstacle: int
+    self_collision: int
+
+    @property
+    def total(self) -> int:
+        """Return all robot contacts."""
+        return self.obstacle + self.self_collision
+
+
+class Simulator:
+    """The MuJoCo cell: torque-driven arm, static scene, 1 ms steps."""
+
+    timestep = PHYSICS_TIMESTEP
+
+    def __init__(self, robot: RobotModel, scene: Scene, settings: SimulatorSettings):
+        self.robot = robot
+        self.scene = scene
+        self.settings = settings
+        self.model = build_model(robot, scene, settings.rotor_inertia)
+        self.data = mujoco.MjData(self.model)
+        self.rng = np.random.default_rng(settings.noise_seed)
+        self._robot_geom = self.model.geom_bodyid > 0
+        self._mass = np.zeros((robot.dof, robot.dof))
+        self.steps = 0
+        self.torque = np.zeros(robot.dof)
+        self.reset(parse_configuration(settings.initial_configuration, robot))
+
+    @property
+    def time(self) -> float:
+        """Return the simulation clock in seconds."""
+        return self.steps * self.timestep
+
+    @property
+    def position(self) -> np.ndarray:
+        """Return the true joint positions (n,) rad (a copy)."""
+        return self.data.qpos.copy()
+
+    @property
+    def velocity(self) -> np.ndarray:
+        """Return the true joint velocities (n,) rad/s (a copy)."""
+        return self.data.qvel.copy()
+
+    def configure(self, settings: SimulatorSettings) -> None:
+        """Apply changed run-time settings (noise, initial configuration)."""
+        self.settings = settings
+
+    def reset(self, q, steps: int | None = None) -> None:
+        """Put the arm at rest at q (n,) rad; optionally set the step counter (time)."""
+        q = np.asarray(q, float)
+        if q.shape != (self.robot.dof,) or not self.robot.limits.within_position(q):
+            raise ValueError(f'reset configuration {q} is not {self.robot.dof} in-limit values')
+        mujoco.mj_resetData(self.model, self.data)
+        self.data.qpos[:] = q
+        self.torque = np.zeros(self.robot.dof)
+        if steps is not None:
+            self.steps = steps
+        mujoco.mj_step1(self.model, self.data)
+
+    def mass_matrix(self) -> np.ndarray:
+        """Return the joint-space inertia M(q) (n, n) kg m^2 of the current state, rotors incl."""
+        mujoco.mj_fullM(self.model, self.data, self._mass)
+        return self._mass
+
+    def bias(self) -> np.ndarray:
+        """Return C(q, qd) qd + g(q) (n,) Nm of the current state (MuJoCo qfrc_bias)."""
+        return self.data.qfrc_bias
+
+    def step(self, tau) -> None:
+        """Apply joint torques tau (n,) Nm for one step and advance the time."""
+        self.torque = np.asarray(tau, float).copy()
+        self.data.ctrl[:] = self.torque
+        mujoco.mj_step2(self.model, self.data)
+        self.steps += 1
+        mujoco.mj_step1(self.model, self.data)
+
+    def measure(self) -> tuple[np.ndarray, np.ndarray]:
+        """Return measured joint positions (n,) rad and velocities (n,) rad/s, with noise."""
+        noise = self.rng.standard_normal((2, self.robot.dof))
+        return (self.data.qpos + self.settings.position_noise * noise[0],
+                self.data.qvel + self.settings.velocity_noise * noise[1])
+
+    def contacts(self) -> ContactCounts:
+        """Count the active contacts of the current state by kind."""
+        count = self.data.ncon
+        if count == 0:
+            return ContactCounts(0, 0)
+        robot = self._robot_geom[self.data.contact.geom[:count]]
+        both = int(np.count_nonzero(robot.all(axis=1)))
+        return ContactCounts(int(np.count_nonzero(robot.any(axis=1))) - both, both)

@@ -1,0 +1,168 @@
+"""The whole simulated cell closed-loop: four node processes over DDS, lockstep sim time."""
+
+import math
+
+from conftest import load_test_data
+import numpy as np
+import pytest
+from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+from rcl_interfaces.srv import SetParameters
+from ros_harness import fresh_domain_id
+from storm_ros.cell import Cell
+from storm_ros.cell_monitor import CellMonitor
+from storm_ros.demo import load_goals
+from storm_ros.mpc.settings import MPPISettings
+
+PERIOD = MPPISettings.defaults().control_period
+DETOUR = load_test_data('cell_detour.yaml')
+
+
+@pytest.fixture
+def cell(request, tmp_path):
+    """Start a lockstep cell with per-test parameter overrides (mark ``cell_parameters``)."""
+    marker = request.node.get_closest_marker('cell_parameters')
+    parameters = marker.args[0] if marker else {}
+    domain = fresh_domain_id()
+    running = Cell(domain, lockstep=True, parameters=parameters, log_dir=tmp_path / 'logs')
+    monitor = CellMonitor(domain)
+    try:
+        monitor.wait_until_ready(timeout=240.0, cell=running)
+        yield running, monitor
+    finally:
+        monitor.close()
+        running.stop()
+
+
+def simulator_values(monitor) -> dict:
+    """Return the torque_controller's latest diagnostic values."""
+    return next(v for name, v in monitor.diagnostics.items() if name.endswith('simulator'))
+
+
+def contact_steps(monitor, kind: str) -> int:
+    """Return the physics steps with robot contacts of ``kind`` (obstacle, self) so far."""
+    monitor.wait_for(lambda: any(n.endswith('simulator') for n in monitor.diagnostics), 30.0,
+                     'simulator diagnostics')
+    return int(simulator_values(monitor)[f'{kind}_contact_steps'])
+
+
+def assert_commands_within_limits(robot, monitor):
+    q = np.array([c[1] for c in monitor.commands()])
+    assert robot.limits.within_position(q).all()
+
+
+def test_reaches_goals_around_the_obstacles(robot, cell):
+    running, monitor = cell
+    for goal in load_goals():
+        monitor.send_goal(goal['position'], goal['orientation'])
+        reached = monitor.wait_until_reached(goal, timeout=8.0, position_tolerance=2e-3,
+                                             quaternion_tolerance=0.2)
+        position_error, quaternion_error = monitor.goal_errors(goal)
+        assert reached is not None, (
+            f'{goal["name"]}: {1e3 * position_error:.2f} mm, {quaternion_error:.3f} % after 8 s')
+    assert contact_steps(monitor, 'obstacle') == 0
+    assert contact_steps(monitor, 'self') == 0
+    assert monitor.min_clearance_since(0.0) > 0.0
+    assert_commands_within_limits(robot, monitor)
+    assert not running.dead()
+
+
+def run_detour(monitor) -> tuple[float | None, float]:
+    goal = DETOUR['goal']
+    monitor.send_goal(goal['position'], goal['orientation'])
+    reached = monitor.wait_until_reached(goal, timeout=8.0, position_tolerance=2e-3,
+                                         quaternion_tolerance=0.2)
+    return reached, monitor.min_clearance_since(0.0)
+
+
+def test_obstacle_across_the_path_is_avoided(cell):
+    _, monitor = cell
+    reached, clearance = run_detour(monitor)
+    assert reached is not None
+    assert clearance > 0.0
+    assert contact_steps(monitor, 'obstacle') == 0
+
+
+@pytest.mark.cell_parameters({'mppi_planner': {'scene_collision_mode': 'off'}})
+def test_without_the_collision_cost_the_same_goal_collides(cell):
+    _, monitor = cell
+    _, clearance = run_detour(monitor)
+    assert clearance < 0.0
+    assert contact_steps(monitor, 'obstacle') > 0
+
+
+def set_planner_parameter(monitor, name: str, value: float):
+    client = monitor.node.create_client(SetParameters, '/mppi_planner/set_parameters')
+    assert client.wait_for_service(timeout_sec=10.0)
+    request = SetParameters.Request(parameters=[Parameter(name=name, value=ParameterValue(
+        type=ParameterType.PARAMETER_DOUBLE, double_value=value))])
+    future = client.call_async(request)
+    monitor.wait_for(future.done, 20.0, 'set_parameters')
+    monitor.node.destroy_client(client)
+    return future.result().results[0]
+
+
+def planner_values(monitor) -> dict:
+    return next(v for name, v in monitor.diagnostics.items()
+                if name.endswith('mppi_planner/controller'))
+
+
+def test_parameter_change_takes_effect_and_bad_values_are_refused(cell):
+    _, monitor = cell
+    goal = load_goals()[0]
+    monitor.send_goal(goal['position'], goal['orientation'])
+    monitor.wait_for(lambda: monitor.sim_time() > 1.0, 120.0, 'one second of motion')
+    version = int(planner_values(monitor).get('settings_version', 0))
+    set_at = monitor.sim_time()
+    result = set_planner_parameter(monitor, 'pose_position_weight', 300.0)
+    assert result.successful, result.reason
+
+    def applied():
+        values = planner_values(monitor)
+        return int(values.get('settings_version', 0)) > version and values
+    values = monitor.wait_for(applied, 60.0, 'the new settings in the diagnostics')
+    assert float(values['pose_position_weight']) == 300.0
+    assert float(values['settings_applied_at']) - set_at <= 2 * PERIOD + 1e-6
+
+    refused = set_planner_parameter(monitor, 'pose_position_weight', -1.0)
+    assert not refused.successful and refused.reason
+    monitor.wait_for(lambda: float(planner_values(monitor)['pose_position_weight']) == 300.0,
+                     30.0, 'the diagnostics to show the kept weight')
+    reached = monitor.wait_until_reached(goal, timeout=8.0, position_tolerance=2e-3,
+                                         quaternion_tolerance=0.2)
+    assert reached is not None
+
+
+def test_bad_goals_are_refused_and_the_last_good_goal_stays(cell):
+    running, monitor = cell
+    good = load_goals()[2]
+    monitor.send_goal(good['position'], good['orientation'])
+    monitor.wait_for(lambda: monitor.sim_time() > 0.5, 120.0, 'motion towards the goal')
+    monitor.send_goal([math.nan, 0.0, 0.3], [1.0, 0.0, 0.0, 0.0])
+    monitor.send_goal([0.4, 0.0, 0.3], [0.0, 0.0, 0.0, 0.0])
+    monitor.send_goal([0.4, 0.0, 0.3], [1.0, 0.0, 0.0, 0.0], frame_id='world')
+    monitor.send_goal([3.0, 0.0, 0.3], [1.0, 0.0, 0.0, 0.0])
+    reached = monitor.wait_until_reached(good, timeout=8.0, position_tolerance=2e-3,
+                                         quaternion_tolerance=0.2)
+    assert reached is not None
+    log = running.processes['mppi_planner'].output()
+    for reason in ('NaN or infinite', 'zero-norm quaternion', "frame 'world'", 'beyond'):
+        assert reason in log, reason
+
+
+def test_planner_crash_brakes_the_arm_and_a_restart_recovers(cell):
+    running, monitor = cell
+    goal = load_goals()[1]
+    monitor.send_goal(goal['position'], goal['orientation'])
+    monitor.wait_for(lambda: monitor.sim_time() > 1.0, 120.0, 'motion towards the goal')
+    running.kill('mppi_planner')
+    killed_at = monitor.sim_time()
+    monitor.wait_for(lambda: simulator_values(monitor)['watchdog_state'] == 'holding'
+                     and monitor.sim_time() > killed_at + 0.5, 120.0, 'the arm to brake and hold')
+    assert int(simulator_values(monitor).get('limit_violation_steps', 0)) == 0
+    running.start('mppi_planner', Cell.time_parameters('mppi_planner', lockstep=True))
+    monitor.wait_for(lambda: simulator_values(monitor)['watchdog_state'] == 'tracking',
+                     240.0, 'the restarted planner to command again')
+    monitor.send_goal(goal['position'], goal['orientation'])
+    reached = monitor.wait_until_reached(goal, timeout=8.0, position_tolerance=2e-3,
+                                         quaternion_tolerance=0.2)
+    assert reached is not None

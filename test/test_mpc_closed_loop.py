@@ -1,0 +1,98 @@
+"""Closed-loop behaviour of the MPPI core in the kinematic harness (no ROS, no MuJoCo)."""
+
+import dataclasses
+
+from conftest import load_test_data
+import numpy as np
+import pytest
+from storm_ros.mpc.controller import MPPIController
+from storm_ros.mpc.harness import goal_errors, KinematicHarness
+from storm_ros.mpc.settings import MPPISettings
+from storm_ros.robot.transforms import quat_xyzw_to_matrix
+
+GOALS = load_test_data('reaching_goals.yaml')['goals']
+POSITION_TOLERANCE = 1e-3  # m
+QUATERNION_TOLERANCE = 0.1  # %, 100 (1 - |<q, q_goal>|)
+
+
+def converged_for(seconds, goal):
+    """Stop condition: both errors inside tolerance for ``seconds`` in a row."""
+    steps = int(round(seconds / MPPISettings.defaults().control_period))
+    inside = []
+
+    def stop_when(position, quaternion, _state):
+        p_error, q_error = goal_errors(position, quaternion, goal['position'],
+                                       goal['orientation'])
+        inside.append(p_error < POSITION_TOLERANCE and q_error < QUATERNION_TOLERANCE)
+        return len(inside) >= steps and all(inside[-steps:])
+    return stop_when
+
+
+def assert_within_limits(robot, trace):
+    q, qd = trace['q'], trace['qd']
+    assert robot.limits.within_position(q).all(), 'joint position limit exceeded'
+    assert (np.abs(qd) <= robot.limits.velocity).all(), 'joint velocity limit exceeded'
+
+
+@pytest.mark.parametrize('index', range(len(GOALS)))
+def test_reaches_goals_with_large_orientation_changes(robot, index):
+    goal = GOALS[index]
+    controller = MPPIController(robot)
+    controller.set_goal(goal['position'], goal['orientation'])
+    harness = KinematicHarness(controller, robot.ready)
+    trace = harness.run(6.0, stop_when=converged_for(0.2, goal)).arrays()
+    position_error, quaternion_error = goal_errors(
+        trace['ee_position'][-1], trace['ee_quaternion'][-1], goal['position'],
+        goal['orientation'])
+    assert trace['time'][-1] <= 6.0 + 1e-9
+    assert position_error < POSITION_TOLERANCE, f'{position_error * 1e3:.2f} mm'
+    assert quaternion_error < QUATERNION_TOLERANCE, f'{quaternion_error:.3f} %'
+    assert_within_limits(robot, trace)
+
+
+def tool_axis_tilt_deg(quaternions):
+    """Angle (T,) between the tool z axis and the downward vertical, degrees."""
+    z_axis = quat_xyzw_to_matrix(quaternions)[..., :, 2]
+    return np.degrees(np.arccos(np.clip(-z_axis[..., 2], -1.0, 1.0)))
+
+
+def test_tool_axis_constraint_keeps_the_tool_vertical(robot):
+    settings = dataclasses.replace(MPPISettings.defaults(), pose_position_weight=100.0,
+                                   pose_orientation_weight=500.0,
+                                   orientation_axis_weights=[0.0, 0.0, 1.0])
+    controller = MPPIController(robot, settings)
+    harness = KinematicHarness(controller, robot.ready)
+    start, down = harness.ee_pose(robot.ready)
+    assert tool_axis_tilt_deg(down) < 1e-6
+    goal = {'position': start + np.array([0.15, 0.25, -0.15]), 'orientation': down}
+    controller.set_goal(goal['position'], goal['orientation'])
+    trace = harness.run(6.0).arrays()
+    tilt = tool_axis_tilt_deg(trace['ee_quaternion'])
+    assert tilt.max() < 2.0, f'tool tilted {tilt.max():.2f} deg'
+    final_error = np.linalg.norm(trace['ee_position'][-1] - goal['position'])
+    assert final_error < POSITION_TOLERANCE, f'{final_error * 1e3:.2f} mm'
+    assert_within_limits(robot, trace)
+
+
+def overshoot(trace, start, goal_position):
+    """Largest distance (m) travelled past the goal along the start-to-goal line."""
+    direction = (goal_position - start) / np.linalg.norm(goal_position - start)
+    progress = (trace['ee_position'] - goal_position) @ direction
+    return max(0.0, progress.max())
+
+
+def test_stop_cost_prevents_overshoot(robot):
+    results = {}
+    for stop_weight in (MPPISettings.defaults().stop_weight, 0.0):
+        settings = dataclasses.replace(MPPISettings.defaults(), stop_weight=stop_weight,
+                                       velocity_weight=0.0)
+        controller = MPPIController(robot, settings)
+        harness = KinematicHarness(controller, robot.ready)
+        start, orientation = harness.ee_pose(robot.ready)
+        goal_position = start + np.array([0.0, 0.35, -0.1])
+        controller.set_goal(goal_position, orientation)
+        trace = harness.run(4.0).arrays()
+        results[stop_weight] = overshoot(trace, start, goal_position)
+    with_stop, without_stop = results[MPPISettings.defaults().stop_weight], results[0.0]
+    assert with_stop < 2e-3, f'overshoot with the stop cost {with_stop * 1e3:.2f} mm'
+    assert without_stop > 2e-3, f'overshoot without the stop cost {without_stop * 1e3:.2f} mm'

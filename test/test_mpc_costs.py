@@ -1,0 +1,113 @@
+"""Cost terms of the MPPI core against hand-computed values."""
+
+import numpy as np
+import pytest
+from storm_ros.mpc.costs.joint_limits import joint_limit_cost, soft_bounds
+from storm_ros.mpc.costs.manipulability import manipulability, manipulability_cost
+from storm_ros.mpc.costs.pose import PoseCost
+from storm_ros.mpc.costs.stop import stop_cost
+from storm_ros.mpc.schedule import time_steps, time_to_end
+from storm_ros.robot.transforms import quat_xyzw_to_matrix
+import torch
+
+
+def pose12(rotation, position):
+    """Stack rotations (B, 3, 3) and positions (B, 3) into pose12 rows (B, 12)."""
+    rotation = torch.as_tensor(np.asarray(rotation), dtype=torch.float64)
+    position = torch.as_tensor(np.asarray(position), dtype=torch.float64)
+    return torch.cat([rotation.reshape(-1, 9), position.reshape(-1, 3)], 1)
+
+
+def rot_z(angle):
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+@pytest.fixture
+def pose_cost():
+    cost = PoseCost('cpu', torch.float64)
+    cost.set_goal([0.5, 0.0, 0.3], rot_z(0.3))
+    return cost
+
+
+def test_pose_cost_is_zero_at_the_goal(pose_cost):
+    at_goal = pose12(rot_z(0.3)[None], [[0.5, 0.0, 0.3]])
+    for norm in ('squared', 'linear'):
+        value = pose_cost(at_goal, 150.0, 20.0, [1, 1, 1], [1, 1, 1], norm)
+        assert value.item() == pytest.approx(0.0, abs=1e-12)
+
+
+def test_pose_cost_position_term_in_goal_frame(pose_cost):
+    # 3 cm along the goal's x axis and 4 cm along z: the goal frame is rotated about z.
+    offset = rot_z(0.3) @ np.array([0.03, 0.0, 0.04])
+    pose = pose12(rot_z(0.3)[None], [np.array([0.5, 0.0, 0.3]) + offset])
+    squared = pose_cost(pose, 150.0, 20.0, [1, 1, 1], [2, 1, 3], 'squared')
+    assert squared.item() == pytest.approx(150.0 * (2 * 0.03 ** 2 + 3 * 0.04 ** 2))
+    linear = pose_cost(pose, 150.0, 20.0, [1, 1, 1], [1, 1, 1], 'linear')
+    assert linear.item() == pytest.approx(150.0 * 0.05)
+    ignored = pose_cost(pose, 150.0, 20.0, [1, 1, 1], [0, 1, 0], 'squared')
+    assert ignored.item() == pytest.approx(0.0, abs=1e-12)
+
+
+def test_pose_cost_rotation_term(pose_cost):
+    # Rotating by a about the goal z axis: E = I - Rz(a), row norms 2(1-cos a), 2(1-cos a), 0.
+    angle = 0.2
+    pose = pose12((rot_z(0.3) @ rot_z(angle))[None], [[0.5, 0.0, 0.3]])
+    row = 2 * (1 - np.cos(angle))
+    value = pose_cost(pose, 150.0, 20.0, [1, 2, 5], [1, 1, 1], 'squared')
+    assert value.item() == pytest.approx(20.0 * (1 + 2) * row)
+    # A tool-axis weight only: rotation about that same axis costs nothing.
+    axis_only = pose_cost(pose, 150.0, 20.0, [0, 0, 1], [1, 1, 1], 'squared')
+    assert axis_only.item() == pytest.approx(0.0, abs=1e-12)
+    tilted = pose12((rot_z(0.3) @ quat_xyzw_to_matrix([np.sin(0.1), 0, 0, np.cos(0.1)]))[None],
+                    [[0.5, 0.0, 0.3]])
+    assert pose_cost(tilted, 150.0, 20.0, [0, 0, 1], [1, 1, 1], 'squared').item() > 1e-3
+
+
+def test_stop_cost():
+    dt = time_steps(30, 0.02, 15, 0.2)
+    time_left = time_to_end(dt)
+    assert time_left[0].item() == pytest.approx(float(dt.sum()))
+    assert time_left[-1].item() == pytest.approx(0.2)
+    limit = torch.tensor([2.0, 1.0])
+    qd = torch.zeros(1, 30, 2, dtype=torch.float64)
+    assert stop_cost(qd, time_left, limit).abs().max().item() == 0.0
+    qd[0, -1] = torch.tensor([0.5, -0.5])  # last step: limit = qdd_max * 0.2 s
+    expected = (0.5 - 2.0 * 0.2) ** 2 + (0.5 - 1.0 * 0.2) ** 2
+    cost = stop_cost(qd, time_left, limit)
+    assert cost[0, -1].item() == pytest.approx(expected)
+    assert cost[0, :-1].abs().max().item() == 0.0
+
+
+def test_joint_limit_cost():
+    lower, upper = torch.tensor([-1.0, 0.0]), torch.tensor([1.0, 2.0])
+    position = soft_bounds(lower, upper, 0.1)
+    assert torch.allclose(position[0], torch.tensor([-0.8, 0.2]))
+    velocity = soft_bounds(-torch.tensor([2.0, 2.0]), torch.tensor([2.0, 2.0]), 0.1)
+    q = torch.tensor([[[0.0, 1.0], [0.9, 1.0], [0.0, 0.1]]])
+    qd = torch.zeros_like(q)
+    qd[0, 0, 1] = 1.7
+    cost = joint_limit_cost(q, qd, position, velocity)
+    assert cost[0].tolist() == pytest.approx([(1.7 - 1.6) ** 2, 0.1 ** 2, 0.1 ** 2])
+    inside = joint_limit_cost(torch.zeros(1, 1, 2) + torch.tensor([0.0, 1.0]),
+                              torch.zeros(1, 1, 2), position, velocity)
+    assert inside.item() == 0.0
+
+
+def test_manipulability_matches_linalg(robot):
+    rng = np.random.default_rng(0)
+    q = torch.tensor(rng.uniform(robot.limits.lower, robot.limits.upper, (300, 7)))
+    jacobian = robot.kinematics(dtype=torch.float64)(q, spheres=False).jacobian
+    expected = torch.linalg.det(jacobian @ jacobian.transpose(1, 2)).clamp(min=0).sqrt()
+    ours = manipulability(jacobian.permute(1, 2, 0).contiguous())
+    torch.testing.assert_close(ours, expected, atol=1e-9, rtol=1e-6)
+    cost = manipulability_cost(jacobian.permute(1, 2, 0).contiguous(), 0.05)
+    torch.testing.assert_close(cost, torch.relu(1 - expected / 0.05), atol=1e-7, rtol=0)
+    assert (cost[expected >= 0.05] == 0).all() and (cost[expected < 0.05] > 0).all()
+
+
+def test_manipulability_of_a_singular_jacobian_is_zero():
+    jacobian = torch.zeros(6, 7, 1, dtype=torch.float64)
+    jacobian[0, 0] = jacobian[1, 1] = jacobian[2, 2] = 1.0  # rank 3
+    assert manipulability(jacobian).item() == pytest.approx(0.0, abs=1e-6)
+    assert manipulability_cost(jacobian, 0.05).item() == pytest.approx(1.0)

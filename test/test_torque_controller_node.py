@@ -1,0 +1,308 @@
+"""torque_controller node in a subprocess, in lockstep, driven over DDS by a test planner."""
+
+import math
+
+from diagnostic_msgs.msg import DiagnosticArray
+import numpy as np
+import pytest
+from rclpy.parameter import Parameter
+from rclpy.parameter_client import AsyncParameterClient
+from ros_harness import fresh_domain_id, NodeProcess, TestPeer as Peer
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState, PointCloud2
+from std_srvs.srv import Trigger
+from storm_ros.camera import load_camera_settings
+from storm_ros.nodes.messages import cloud_to_xyz, seconds_to_stamp, stamp_to_seconds
+from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
+from storm_ros.settings import parameter_file_values
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+MODULE = 'storm_ros.nodes.torque_controller'
+PERIOD = parameter_file_values('config/torque_controller.yaml',
+                               'torque_controller')['control_period']
+TICK_NS = round(PERIOD * 1e9)
+
+
+def command_message(names, stamp, position, velocity, acceleration) -> JointTrajectory:
+    """Return a one-point JointTrajectory with the joints in reversed order."""
+    order = list(reversed(range(len(names))))
+    msg = JointTrajectory(joint_names=[names[i] for i in order])
+    msg.header.stamp = seconds_to_stamp(stamp)
+    msg.points = [JointTrajectoryPoint(
+        positions=[float(position[i]) for i in order],
+        velocities=[float(velocity[i]) for i in order],
+        accelerations=[float(acceleration[i]) for i in order])]
+    return msg
+
+
+class LockstepPlanner(Peer):
+    """
+    A stand-in planner: answers every tick's joint state with a command stamped at the tick.
+
+    ``reference(t)`` -> (q, qd, qdd) (n,) gives the command at sim time t; with
+    reference None it stays silent; ``corrupt(msg)`` may spoil each command.
+    """
+
+    def __init__(self, domain_id, names):
+        super().__init__(domain_id, 'lockstep_planner')
+        self.names = names
+        self.reference = None
+        self.corrupt = None
+        self.states: list[JointState] = []
+        self.clock = None
+        self.diagnostics = None
+        self.cloud = None
+        node = self.node
+        self.publisher = node.create_publisher(JointTrajectory, '/storm/command', RELIABLE)
+        node.create_subscription(JointState, '/joint_states', self._on_state, SENSOR)
+        node.create_subscription(Clock, '/clock', self._on_clock, RELIABLE)
+        node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, RELIABLE)
+        node.create_subscription(PointCloud2, '/camera/depth/points', self._on_cloud, SENSOR)
+        self.parameters = AsyncParameterClient(node, 'torque_controller')
+        self.reset_client = node.create_client(Trigger, '/torque_controller/reset')
+
+    def _on_state(self, msg: JointState) -> None:
+        self.states.append(msg)
+        stamp = msg.header.stamp
+        if self.reference is None or (stamp.sec * 10**9 + stamp.nanosec) % TICK_NS:
+            return
+        t = stamp_to_seconds(stamp)
+        command = command_message(self.names, t, *self.reference(t))
+        if self.corrupt is not None:
+            self.corrupt(command)
+        self.publisher.publish(command)
+
+    def _on_clock(self, msg: Clock) -> None:
+        self.clock = stamp_to_seconds(msg.clock)
+
+    def _on_diagnostics(self, msg: DiagnosticArray) -> None:
+        self.diagnostics = {kv.key: kv.value for kv in msg.status[0].values}
+
+    def _on_cloud(self, msg: PointCloud2) -> None:
+        self.cloud = msg
+
+    @property
+    def time(self) -> float:
+        """Return the stamp (s) of the newest joint state."""
+        return stamp_to_seconds(self.states[-1].header.stamp)
+
+    def set_parameter(self, name, value, expect_success=True):
+        """Set one parameter of the node; assert the outcome, return the refusal reason."""
+        future = self.parameters.set_parameters([Parameter(name, value=value)])
+        self.wait_for(future.done, 10.0, f'set {name}')
+        result = future.result().results[0]
+        assert result.successful == expect_success, result.reason
+        return result.reason
+
+    def hold_here(self) -> None:
+        """Command holding the newest measured position from now on."""
+        q = np.array(self.states[-1].position)
+        zero = np.zeros(len(q))
+        self.reference = lambda t: (q, zero, zero)
+
+    def run_until(self, sim_time: float, timeout: float = 30.0) -> None:
+        """Spin until the newest joint state is stamped at or after sim_time (s)."""
+        self.wait_for(lambda: self.states and self.time >= sim_time - 1e-9, timeout,
+                      f'sim time {sim_time}')
+
+    def arrays(self, since: float, field: str = 'position') -> np.ndarray:
+        """Return one field (m, n) of the states stamped at or after since (s), in names order."""
+        rows = []
+        for msg in self.states:
+            if stamp_to_seconds(msg.header.stamp) >= since:
+                index = [list(msg.name).index(name) for name in self.names]
+                rows.append(np.array(getattr(msg, field))[index])
+        return np.array(rows)
+
+
+@pytest.fixture(scope='module')
+def cell(robot):
+    """Start the node in lockstep (and the test planner); stop both afterwards."""
+    domain = fresh_domain_id()
+    node = NodeProcess(MODULE, domain, parameters={
+        'use_sim_time': True, 'mode': 'lockstep', 'lockstep_timeout': 0.2,
+        'diagnostics_period': 0.1})
+    planner = LockstepPlanner(domain, robot.joint_names)
+    try:
+        planner.wait_for(lambda: planner.states, 30.0, 'first joint state')
+        yield node, planner
+    finally:
+        planner.close()
+        node.stop()
+
+
+def test_joint_states_clock_and_camera(cell, robot):
+    node, planner = cell
+    planner.wait_for(lambda: planner.cloud is not None and planner.clock is not None, 20.0,
+                     'a cloud and the clock')
+    msg = planner.states[-1]
+    assert list(msg.name) == robot.joint_names
+    assert np.abs(np.array(msg.position) - robot.ready).max() < 1e-3
+    effort = np.array(msg.effort)
+    assert np.all(np.abs(effort) <= robot.limits.effort) and abs(effort[1]) > 1.0
+    assert len(msg.velocity) == robot.dof and np.abs(msg.velocity).max() < 0.2
+    assert round(planner.clock * 1e3) == pytest.approx(planner.clock * 1e3, abs=1e-6)
+    camera = load_camera_settings()
+    cloud = planner.cloud
+    assert cloud.header.frame_id == camera.frame_id
+    assert (cloud.height, cloud.width) == tuple(camera.ray_directions().shape[:2])
+    assert not cloud.is_dense
+    points = cloud_to_xyz(cloud)
+    assert 1000 < len(points) < cloud.height * cloud.width
+    assert np.all(points[:, 2] >= camera.min_range - 0.02)
+    assert node.alive()
+
+
+def test_clock_advances_only_when_commanded(cell, robot):
+    node, planner = cell
+    planner.reference = None
+    planner.set_parameter('lockstep_timeout', 60.0)
+    planner.spin_for(0.5)
+    waiting = planner.clock
+    planner.spin_for(1.0)
+    assert planner.clock == waiting, 'no command: time stands still'
+    assert round(waiting / PERIOD) == pytest.approx(waiting / PERIOD, abs=1e-6), 'at a tick'
+    q = np.array(planner.states[-1].position)
+    zero = np.zeros(robot.dof)
+    planner.publisher.publish(command_message(robot.joint_names, waiting, q, zero, zero))
+    planner.wait_for(lambda: planner.clock > waiting, 10.0, 'the clock to move')
+    planner.spin_for(1.0)
+    assert planner.clock == pytest.approx(waiting + PERIOD, abs=1e-9), 'one control period'
+    stamps = [stamp_to_seconds(m.header.stamp) for m in planner.states]
+    assert any(waiting < s < waiting + PERIOD for s in stamps), 'a state every 1 ms step'
+    planner.hold_here()
+    planner.set_parameter('lockstep_timeout', 0.2)
+    planner.run_until(waiting + 0.05)
+
+
+def test_bad_parameters_are_refused(cell):
+    node, planner = cell
+    reason = planner.set_parameter('sim.initial_configuration', 'nowhere', expect_success=False)
+    assert 'nowhere' in reason
+    assert 'camera_mode' in planner.set_parameter('camera_mode', 'latched', expect_success=False)
+    planner.set_parameter('sim.initial_configuration', 'ready')
+    assert "parameter change refused: configuration 'nowhere'" in node.output()
+
+
+def test_follows_a_commanded_trajectory(cell, robot):
+    node, planner = cell
+    planner.hold_here()
+    planner.run_until(planner.time + 0.02)
+    start, q0 = planner.time, np.array(planner.states[-1].position)
+    amplitude = np.zeros(robot.dof)
+    amplitude[[0, 3]] = 0.2, -0.15
+    omega = math.pi
+
+    def reference(t):
+        s = t - start
+        return (q0 + amplitude * (1 - math.cos(omega * s)),
+                amplitude * omega * math.sin(omega * s),
+                amplitude * omega ** 2 * math.cos(omega * s))
+
+    planner.reference = reference
+    planner.run_until(start + 1.0)
+    since = start + 0.1
+    measured = planner.arrays(since)
+    stamps = [stamp_to_seconds(m.header.stamp) for m in planner.states
+              if stamp_to_seconds(m.header.stamp) >= since]
+    desired = np.array([reference(t)[0] for t in stamps])
+    assert len(measured) > 100
+    assert np.abs(measured - desired).max() < 2e-3
+    assert np.abs(measured[-1] - q0)[0] > 0.3, 'the arm moved'
+    planner.wait_for(lambda: planner.diagnostics and float(planner.diagnostics['sim_time'])
+                     > start + 0.5, 10.0, 'diagnostics')
+    assert planner.diagnostics['watchdog_state'] == 'tracking'
+    assert planner.diagnostics['obstacle_contacts'] == '0'
+    assert int(planner.diagnostics['commands_accepted']) > 50
+    planner.hold_here()
+
+
+def brake_lines(node) -> list[str]:
+    """Return the node's log lines that report braking for an invalid command."""
+    return [line for line in node.output().splitlines()
+            if 'watchdog braking: invalid command' in line]
+
+
+@pytest.mark.parametrize('fault', ['nan', 'names'])
+def test_bad_command_brakes_with_one_log_line(cell, robot, fault):
+    node, planner = cell
+    before = len(brake_lines(node))
+    planner.hold_here()
+    planner.run_until(planner.time + 0.02)
+    start, q0 = planner.time, np.array(planner.states[-1].position)
+    speed = np.zeros(robot.dof)
+    speed[0] = 0.5 if q0[0] < 1.0 else -0.5
+    planner.reference = lambda t: (q0 + speed * (t - start), speed, np.zeros(robot.dof))
+    planner.run_until(start + 0.2)
+
+    def spoil(msg):
+        if fault == 'nan':
+            msg.points[0].positions[3] = math.nan
+        else:
+            msg.joint_names[0] = 'panda_joint9'
+
+    planner.corrupt = spoil
+    stop = planner.time
+    planner.run_until(stop + 0.6)
+    velocity = planner.arrays(stop + 0.5, 'velocity')
+    assert np.abs(velocity.mean(axis=0)).max() < 0.02, 'braked to rest'
+    planner.wait_for(lambda: float(planner.diagnostics['sim_time']) > stop + 0.5, 10.0,
+                     'diagnostics')
+    assert planner.diagnostics['watchdog_state'] == 'holding'
+    assert 'invalid command' in planner.diagnostics['watchdog_cause']
+    lines = brake_lines(node)
+    assert len(lines) == before + 1, lines
+    assert ('NaN' if fault == 'nan' else 'panda_joint9') in lines[-1]
+    planner.corrupt = None
+    planner.hold_here()
+    planner.run_until(planner.time + 0.05)
+    assert planner.diagnostics is not None and node.alive()
+
+
+def test_reset_service_puts_the_arm_back(cell, robot):
+    node, planner = cell
+    planner.hold_here()
+    planner.run_until(planner.time + 0.02)
+    start, q0 = planner.time, np.array(planner.states[-1].position)
+    speed = np.zeros(robot.dof)
+    speed[0] = 0.5 if q0[0] < 1.0 else -0.5
+    planner.reference = lambda t: (q0 + speed * (t - start), speed, np.zeros(robot.dof))
+    planner.run_until(start + 0.3)
+    assert np.abs(np.array(planner.states[-1].position) - robot.ready).max() > 0.1
+    planner.reference = None
+    planner.set_parameter('lockstep_timeout', 60.0)
+    planner.spin_for(0.5)
+    before = planner.time
+    future = planner.reset_client.call_async(Trigger.Request())
+    planner.wait_for(future.done, 15.0, 'reset')
+    assert future.result().success, future.result().message
+    planner.wait_for(lambda: planner.time > before, 5.0, 'the state after the reset')
+    reset_time = planner.time
+    assert reset_time == pytest.approx(before + PERIOD, abs=1e-9), 'on to the next tick'
+    planner.set_parameter('lockstep_timeout', 0.2)
+    planner.hold_here()
+    planner.run_until(reset_time + 0.1)
+    after = planner.arrays(reset_time + 0.01)
+    assert np.abs(after - robot.ready).max() < 1e-3
+
+
+def test_latched_cloud_for_a_late_subscriber(robot):
+    domain = fresh_domain_id()
+    node = NodeProcess(MODULE, domain, parameters={
+        'mode': 'realtime', 'camera_mode': 'latched'})
+    peer = Peer(domain, 'late_subscriber')
+    try:
+        clock = []
+        peer.node.create_subscription(Clock, '/clock', clock.append, RELIABLE)
+        peer.wait_for(lambda: clock and stamp_to_seconds(clock[-1].clock) > 0.5, 30.0,
+                      'the node to run')
+        clouds = []
+        peer.node.create_subscription(PointCloud2, '/camera/depth/points', clouds.append,
+                                      LATCHED)
+        peer.wait_for(lambda: clouds, 10.0, 'the latched cloud')
+        peer.spin_for(0.5)
+        assert len(clouds) == 1 and stamp_to_seconds(clouds[0].header.stamp) == 0.0
+        assert len(cloud_to_xyz(clouds[0])) > 1000
+    finally:
+        peer.close()
+        node.stop()
