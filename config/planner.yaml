@@ -39,7 +39,7 @@ mppi_planner:
     collision_weight: 1000.0
     device: cpu
     # Collision terms (storm_ros.mpc.settings.CollisionSettings).
-    self_collision_model: analytic
+    self_collision_model: learned
     self_collision_fallback: true
     self_collision_margin: 0.02
     scene_collision_mode: binary

@@ -7,8 +7,9 @@ torque_controller:
     # control tick wait for the planner's command stamped at or after the tick.
     mode: lockstep
     control_period: 0.01
-    # Lockstep: longest wall-clock wait for the command of a tick (then the watchdog rules).
-    lockstep_timeout: 1.0
+    # Lockstep: longest wall-clock wait for the command of a tick; after it the cell
+    # runs at wall-clock pace (watchdog braking) until the next accepted command.
+    lockstep_timeout: 5.0
     # stream: clouds at camera_rate (Hz of sim time, best effort); latched: one cloud
     # after start-up and each reset, transient-local (static scenes); disabled.
     camera_mode: stream

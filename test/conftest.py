@@ -4,6 +4,7 @@ from pathlib import Path
 
 import pytest
 from storm_ros.robot.model import RobotModel
+import torch
 import yaml
 
 DATA = Path(__file__).parent / 'data'
@@ -19,3 +20,18 @@ def load_test_data(name: str):
 def robot() -> RobotModel:
     """Load the package's Panda model."""
     return RobotModel.load()
+
+
+@pytest.fixture
+def one_thread():
+    """
+    Run torch on one intra-op thread during a test, then restore the count.
+
+    For tests made of many small operations: on two cores shared with other
+    processes, two threads spin in every operation (measured: a small
+    training run 7 s with two threads, 0.1 s with one).
+    """
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(threads)

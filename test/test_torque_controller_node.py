@@ -1,6 +1,7 @@
 """torque_controller node in a subprocess, in lockstep, driven over DDS by a test planner."""
 
 import math
+import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 import numpy as np
@@ -155,8 +156,10 @@ def test_joint_states_clock_and_camera(cell, robot):
 
 def test_clock_advances_only_when_commanded(cell, robot):
     node, planner = cell
-    planner.reference = None
     planner.set_parameter('lockstep_timeout', 60.0)
+    planner.hold_here()  # an accepted command ends any planner-absent phase
+    planner.run_until(planner.time + 0.05)
+    planner.reference = None
     planner.spin_for(0.5)
     waiting = planner.clock
     planner.spin_for(1.0)
@@ -173,6 +176,29 @@ def test_clock_advances_only_when_commanded(cell, robot):
     planner.hold_here()
     planner.set_parameter('lockstep_timeout', 0.2)
     planner.run_until(waiting + 0.05)
+
+
+def test_a_silent_planner_stops_blocking_the_clock_until_it_commands_again(cell):
+    node, planner = cell
+    planner.set_parameter('lockstep_timeout', 0.2)
+    planner.reference = None
+    planner.spin_for(0.5)
+    start, wall = planner.clock, time.monotonic()
+    planner.spin_for(1.0)
+    advanced = planner.clock - start
+    assert 0.3 < advanced / (time.monotonic() - wall) < 1.5, 'wall-clock pace without a planner'
+    assert 'running at wall-clock pace' in node.output()
+    planner.set_parameter('lockstep_timeout', 60.0)
+    planner.hold_here()
+    planner.run_until(planner.time + 0.05)
+    planner.reference = None
+    planner.spin_for(0.5)
+    stopped = planner.clock
+    planner.spin_for(0.5)
+    assert planner.clock == stopped, 'commanding again brings lockstep back'
+    planner.hold_here()
+    planner.set_parameter('lockstep_timeout', 0.2)
+    planner.run_until(stopped + 0.05)
 
 
 def test_bad_parameters_are_refused(cell):

@@ -14,13 +14,16 @@ would subscribe to its own 1 kHz /clock: measured 21 % -> 45 % of a core).
 ``mode: realtime`` paces the physics at 1 kHz against the wall clock;
 ``mode: lockstep`` publishes the state of each control tick t_k and waits for
 a valid command stamped at or after t_k (at most ``lockstep_timeout`` of wall
-time, after which the watchdog rules) before simulating on to t_k+1.
+time) before simulating on to t_k+1. After a timeout the planner counts as
+absent: the cell runs at wall-clock pace (the watchdog brakes and holds) until
+the next accepted command, then waits at every tick again. A dead planner thus
+never freezes the cell, and a restarted one picks lockstep up by itself.
 
 Physics runs in its own thread; ROS callbacks (commands, reset, parameter
 changes, the steady diagnostics timer) hand closures to it through a queue,
 run between physics steps, so only that thread touches the simulation. The
-timer also wakes the executor regularly, which lets run_node's SIGTERM
-handler run even when no message arrives.
+timer also wakes the executor regularly, which lets rclpy's signal handling
+run even when no message arrives.
 """
 
 from dataclasses import dataclass
@@ -39,7 +42,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, PointCloud2
 from std_srvs.srv import Trigger
 from storm_ros.camera import CameraSettings, load_camera_settings
-from storm_ros.control.controller import ControllerSettings, HOLDING, TRACKING
+from storm_ros.control.controller import ACCEPTED, ControllerSettings, HOLDING, TRACKING
 from storm_ros.control.reference import JointCommand
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import seconds_to_stamp, stamp_to_seconds, xyz_to_cloud
@@ -138,6 +141,7 @@ class TorqueControllerNode(Node):
         self._physics_steps = 0
         self._lockstep_timeouts = 0
         self._wait_started = None
+        self._planner_absent = None  # accepted-command count when lockstep gave up waiting
         self._camera_ms = float('nan')
         self._pacer = RealtimePacer(self.cell.simulator.timestep)
         self._camera_due = Periodic()
@@ -259,6 +263,11 @@ class TorqueControllerNode(Node):
     def _lockstep(self) -> None:
         cell = self.cell
         self._apply_queued(0.0)
+        if self._planner_absent is not None:
+            if cell.counters[ACCEPTED] == self._planner_absent:
+                self._realtime()  # no planner: run on at wall-clock pace, the watchdog rules
+                return
+            self._planner_absent = None
         if cell.at_tick() and not cell.command_ready():
             if self._wait_started is None or self._wait_started[0] != cell.time:
                 self._wait_started = (cell.time, time.monotonic())
@@ -267,6 +276,12 @@ class TorqueControllerNode(Node):
                 self._apply_queued(min(remaining, QUEUE_POLL))
                 return
             self._lockstep_timeouts += 1
+            self._planner_absent = cell.counters[ACCEPTED]
+            self._pacer.start(cell.time)
+            self.get_logger().warning(
+                f'lockstep: no command for t = {cell.time:.3f} s within '
+                f'{self.settings.lockstep_timeout} s: running at wall-clock pace until one '
+                'arrives')
         self._advance()
 
     def _realtime(self) -> None:

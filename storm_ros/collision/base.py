@@ -1,0 +1,51 @@
+"""
+The interface shared by the self-collision models.
+
+A model maps joint positions q (..., n) rad to the signed largest penetration
+d (...) m between the collision spheres of non-ignored link pairs (positive =
+penetrating, negative = clearance) and to the MPPI cost term max(0, d + margin)
+(paper Eq 5). Leading dimensions are free: (B, n), or (K, H, n) for K rollouts
+of H steps.
+"""
+
+from abc import ABC, abstractmethod
+
+import torch
+
+
+class SelfCollisionModel(ABC):
+    """
+    Self-collision penetration and cost of a batch of configurations.
+
+    margin (m): the cost starts ``margin`` before contact. uses_sphere_centers:
+    whether ``penetration`` uses sphere centres handed to it instead of
+    computing its own kinematics; a caller of a model that ignores them need
+    not compute them.
+    """
+
+    kind: str
+    uses_sphere_centers: bool
+
+    def __init__(self, margin: float = 0.0):
+        self.margin = float(margin)
+
+    @abstractmethod
+    def penetration(self, q: torch.Tensor,
+                    sphere_centers: torch.Tensor | None = None) -> torch.Tensor:
+        """
+        Return the signed largest penetration d (...) m of q (..., n) rad.
+
+        sphere_centers: optional (B, S, 3) base-frame centres (m) of the same
+        configurations, B = the product of q's leading dimensions, as
+        KinematicsResult.sphere_centers gives them.
+        """
+
+    def cost(self, q: torch.Tensor, sphere_centers: torch.Tensor | None = None) -> torch.Tensor:
+        """Return the cost max(0, d + margin) (...) m of q (..., n) rad (sphere_centers: above)."""
+        return self.penetration(q, sphere_centers).add_(self.margin).clamp_(min=0.0)
+
+    def __call__(self, rollout) -> torch.Tensor:
+        """Return the cost (K, H) of an MPPI rollout (q (K, H, n), kinematics or None)."""
+        kinematics = rollout.kinematics
+        centers = kinematics.sphere_centers if kinematics is not None else None
+        return self.cost(rollout.q, centers if self.uses_sphere_centers else None)
