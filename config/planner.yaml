@@ -20,7 +20,8 @@ mppi_planner:
     min_noise_std: 0.02
     update_covariance: true
     covariance_step_size: 0.7
-    temperature: 1.0
+    temperature: 0.1
+    relative_temperature: true
     discount: 0.98
     mean_step_size: 0.9
     reset_on_new_goal: false
@@ -30,11 +31,11 @@ mppi_planner:
     orientation_axis_weights: [1.0, 1.0, 1.0]
     pose_norm: linear
     stop_weight: 100.0
-    stop_acceleration_fraction: 0.1
+    stop_acceleration_fraction: 0.05
     velocity_weight: 1.0
     joint_limit_weight: 100.0
     joint_limit_margin: 0.1
-    manipulability_weight: 30.0
+    manipulability_weight: 10.0
     manipulability_threshold: 0.05
     collision_weight: 1000.0
     device: cpu
@@ -55,4 +56,4 @@ mppi_planner:
     max_reach: 0.95
     markers_period: 0.1
     diagnostics_period: 1.0
-    worker_threads: 0
+    worker_threads: 1

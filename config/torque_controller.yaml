@@ -8,8 +8,10 @@ torque_controller:
     mode: lockstep
     control_period: 0.01
     # Lockstep: longest wall-clock wait for the command of a tick; after it the cell
-    # runs at wall-clock pace (watchdog braking) until the next accepted command.
+    # runs at wall-clock pace (watchdog braking) until the next command.
     lockstep_timeout: 5.0
+    # ... and for the very first command, while the planner process starts up.
+    lockstep_startup_timeout: 120.0
     # stream: clouds at camera_rate (Hz of sim time, best effort); latched: one cloud
     # after start-up and each reset, transient-local (static scenes); disabled.
     camera_mode: stream

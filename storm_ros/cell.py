@@ -14,6 +14,8 @@ import subprocess
 import sys
 import tempfile
 
+import yaml
+
 CELL_NODES = ('torque_controller', 'joint_state_filter', 'pointcloud_filter', 'mppi_planner')
 
 
@@ -23,6 +25,8 @@ def ros_value(value) -> str:
         return 'true' if value else 'false'
     if isinstance(value, (list, tuple)):
         return '[' + ','.join(ros_value(v) for v in value) + ']'
+    if isinstance(value, str) and yaml.safe_load(value) != value:
+        return f"'{value}'"  # ROS reads the value as YAML: off would be false
     return str(value)
 
 

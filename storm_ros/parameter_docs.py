@@ -16,12 +16,33 @@ import re
 
 from storm_ros.settings import field_type, parameter_file_values
 
-# node -> (parameter file, section, [(module:class, prefix)])
+CAMERA = ('storm_ros.camera:CameraSettings', 'camera.', 'config/camera.yaml', '/**')
+
+# node -> [(settings class, parameter prefix, parameter file, section in the file)]
 NODES = {
-    'mppi_planner': ('config/planner.yaml', 'mppi_planner', [
-        ('storm_ros.nodes.mppi_planner:PlannerNodeSettings', ''),
-        ('storm_ros.mpc.settings:MPPISettings', ''),
-        ('storm_ros.mpc.settings:CollisionSettings', '')]),
+    'mppi_planner': [
+        ('storm_ros.nodes.mppi_planner:PlannerNodeSettings', '', 'config/planner.yaml',
+         'mppi_planner'),
+        ('storm_ros.mpc.settings:MPPISettings', '', 'config/planner.yaml', 'mppi_planner'),
+        ('storm_ros.mpc.settings:CollisionSettings', '', 'config/planner.yaml',
+         'mppi_planner')],
+    'torque_controller': [
+        ('storm_ros.nodes.torque_controller:TorqueControllerSettings', '',
+         'config/torque_controller.yaml', 'torque_controller'),
+        ('storm_ros.control.controller:ControllerSettings', 'controller.',
+         'config/torque_controller.yaml', 'torque_controller'),
+        ('storm_ros.sim.simulator:SimulatorSettings', 'sim.', 'config/torque_controller.yaml',
+         'torque_controller'),
+        ('storm_ros.sim.camera:DepthNoiseSettings', 'depth.', 'config/torque_controller.yaml',
+         'torque_controller'),
+        CAMERA],
+    'joint_state_filter': [
+        ('storm_ros.estimation.joint_state_filter:JointStateFilterSettings', '',
+         'config/joint_state_filter.yaml', 'joint_state_filter')],
+    'pointcloud_filter': [
+        ('storm_ros.perception.cloud_filter:PointCloudFilterSettings', '',
+         'config/pointcloud_filter.yaml', 'pointcloud_filter'),
+        CAMERA],
 }
 
 
@@ -40,12 +61,11 @@ def _format(value) -> str:
 
 def parameter_table(node: str) -> str:
     """Return the markdown table of one node's parameters."""
-    file, section, classes = NODES[node]
-    values = parameter_file_values(file, section)
     rows = ['| parameter | type | default | range | description |',
             '|---|---|---|---|---|']
-    for class_path, prefix in classes:
+    for class_path, prefix, file, section in NODES[node]:
         cls = _load_class(class_path)
+        values = parameter_file_values(file, section)
         for field in dataclasses.fields(cls):
             meta = field.metadata
             base, is_list = field_type(cls, field)

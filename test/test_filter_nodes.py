@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
-from ros_harness import fresh_domain_id, NodeProcess, TestPeer as Peer
+from ros_harness import fresh_domain_id, TestPeer as Peer
 from sensor_msgs.msg import JointState, PointCloud2, PointField
 from storm_ros.camera import load_camera_settings
+from storm_ros.cell import NodeProcess
 from storm_ros.estimation.joint_state_filter import JointStateFilterSettings
 from storm_ros.nodes.messages import cloud_to_xyz, make_joint_state, xyz_to_cloud
 from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
@@ -60,7 +61,7 @@ def diagnostics_values(messages: list, node_name: str) -> dict:
 def joint_filter(robot):
     """Start joint_state_filter and a peer with its topics; yield (process, peer, outputs)."""
     domain = fresh_domain_id()
-    process = NodeProcess('storm_ros.nodes.joint_state_filter', domain)
+    process = NodeProcess('joint_state_filter', domain)
     peer = Peer(domain)
     peer.states = peer.node.create_publisher(JointState, '/joint_states', SENSOR)
     peer.commands = peer.node.create_publisher(JointTrajectory, '/storm/command', RELIABLE)
@@ -219,7 +220,7 @@ def test_coefficients_are_live_tunable(robot, joint_filter):
 def cloud_filter():
     """Start the point-cloud filter node (static, one frame) and a peer; yield both."""
     domain = fresh_domain_id()
-    process = NodeProcess('storm_ros.nodes.pointcloud_filter', domain,
+    process = NodeProcess('pointcloud_filter', domain,
                           parameters={'static_frames': 1})
     peer = Peer(domain)
     peer.states = peer.node.create_publisher(JointState, '/storm/joint_states_filtered',

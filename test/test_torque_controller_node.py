@@ -8,17 +8,18 @@ import numpy as np
 import pytest
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
-from ros_harness import fresh_domain_id, NodeProcess, TestPeer as Peer
+from ros_harness import fresh_domain_id, TestPeer as Peer
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, PointCloud2
 from std_srvs.srv import Trigger
 from storm_ros.camera import load_camera_settings
+from storm_ros.cell import NodeProcess
 from storm_ros.nodes.messages import cloud_to_xyz, seconds_to_stamp, stamp_to_seconds
 from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
 from storm_ros.settings import parameter_file_values
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-MODULE = 'storm_ros.nodes.torque_controller'
+NODE = 'torque_controller'
 PERIOD = parameter_file_values('config/torque_controller.yaml',
                                'torque_controller')['control_period']
 TICK_NS = round(PERIOD * 1e9)
@@ -120,9 +121,9 @@ class LockstepPlanner(Peer):
 def cell(robot):
     """Start the node in lockstep (and the test planner); stop both afterwards."""
     domain = fresh_domain_id()
-    node = NodeProcess(MODULE, domain, parameters={
+    node = NodeProcess(NODE, domain, parameters={
         'use_sim_time': True, 'mode': 'lockstep', 'lockstep_timeout': 0.2,
-        'diagnostics_period': 0.1})
+        'lockstep_startup_timeout': 0.2, 'diagnostics_period': 0.1})
     planner = LockstepPlanner(domain, robot.joint_names)
     try:
         planner.wait_for(lambda: planner.states, 30.0, 'first joint state')
@@ -314,7 +315,7 @@ def test_reset_service_puts_the_arm_back(cell, robot):
 
 def test_latched_cloud_for_a_late_subscriber(robot):
     domain = fresh_domain_id()
-    node = NodeProcess(MODULE, domain, parameters={
+    node = NodeProcess(NODE, domain, parameters={
         'mode': 'realtime', 'camera_mode': 'latched'})
     peer = Peer(domain, 'late_subscriber')
     try:

@@ -9,6 +9,8 @@ BENCHMARKS = {
     'mppi': 'one MPPI iteration vs pytorch_mppi',
     'sim': 'real-time factor of MuJoCo + Eq 8 torque law + 1 kHz JointState, camera on/off',
     'perception': 'point-cloud filter per 848x480 frame, by stage; joint-state filter update',
+    'scene': 'scene distance grid: build time and sphere queries, nearest vs trilinear',
+    'loop': 'the whole cell in realtime: planner rate, command latency, particles at 100 Hz',
 }
 
 

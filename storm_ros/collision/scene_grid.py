@@ -68,11 +68,12 @@ class SceneCollisionCost:
 
     def __init__(self, kinematics, margin: float, mode: str = 'binary',
                  interpolation: str = 'nearest', ignored_links=('panda_link0',)):
-        spheres = kinematics.model.spheres
-        keep = [i for i, link in enumerate(spheres.link) if link not in ignored_links]
+        ignored = [link in ignored_links for link in kinematics.model.spheres.link]
         self.device, self.dtype = kinematics.device, kinematics.dtype
-        self._index = torch.as_tensor(keep, device=self.device)
-        self._radius = kinematics.sphere_radius[self._index]
+        # An ignored sphere gets radius -FAR: it never penetrates, and no gather
+        # of the checked spheres is needed per query.
+        self._radius = torch.where(torch.as_tensor(ignored, device=self.device),
+                                   -FAR, kinematics.sphere_radius)
         self.margin = margin
         self.mode = mode
         self.interpolation = interpolation
@@ -81,39 +82,46 @@ class SceneCollisionCost:
     def set_grid(self, grid: DistanceGrid) -> None:
         """Use a new distance grid (e.g. after a new scene cloud)."""
         self.grid = grid
-        self._distances = torch.as_tensor(grid.distances, device=self.device, dtype=self.dtype)
-        self._lower = torch.as_tensor(grid.lower, device=self.device, dtype=self.dtype)
-        self._shape = torch.as_tensor(grid.distances.shape, device=self.device)
+        # One layer of FAR around the grid: clamping an index into the padded
+        # grid then reads FAR for every query outside, with no separate test.
+        padded = np.pad(grid.distances, 1, constant_values=FAR)
+        nx, ny, nz = padded.shape
+        self._distances = torch.as_tensor(padded.ravel(), device=self.device, dtype=self.dtype)
+        self._last_index = torch.as_tensor([nx - 1, ny - 1, nz - 1], device=self.device,
+                                           dtype=self.dtype)
+        self._strides = (ny * nz, nz, 1)
+        self._origin = torch.as_tensor(grid.lower - 1.5 * grid.resolution, device=self.device,
+                                       dtype=self.dtype)
 
     def distance(self, centers: torch.Tensor) -> torch.Tensor:
-        """Look up the grid at sphere centres (B, S', 3) m; return distances (B, S') m."""
+        """Look up the grid at sphere centres (B, S, 3) m; return distances (B, S) m."""
         if self.grid is None:
             return torch.full(centers.shape[:-1], FAR, dtype=self.dtype, device=self.device)
-        cell = (centers - self._lower) / self.grid.resolution - 0.5
+        zero = torch.zeros_like(self._last_index)
+        cell = (centers - self._origin) / self.grid.resolution  # padded voxel-centre units
         if self.interpolation == 'nearest':
-            return self._lookup(cell.round().long())
-        base = cell.floor()
-        frac = cell - base
-        base = base.long()
+            return self._distances[self._flat(cell.round_().clamp_(zero, self._last_index))]
+        base = cell.floor().clamp_(zero, self._last_index - 1)
+        frac = (cell - base).clamp_(0.0, 1.0)
+        flat = self._flat(base)
         total = 0.0
         for corner in range(8):
-            offset = torch.tensor([(corner >> 2) & 1, (corner >> 1) & 1, corner & 1],
-                                  device=self.device)
-            weight = torch.where(offset.bool(), frac, 1.0 - frac).prod(-1)
-            total = total + weight * self._lookup(base + offset)
+            offset = [(corner >> 2) & 1, (corner >> 1) & 1, corner & 1]
+            weight = 1.0
+            for axis, bit in enumerate(offset):
+                weight = weight * (frac[..., axis] if bit else 1.0 - frac[..., axis])
+            step = sum(bit * stride for bit, stride in zip(offset, self._strides))
+            total = total + weight * self._distances[flat + step]
         return total
 
-    def _lookup(self, index: torch.Tensor) -> torch.Tensor:
-        shape = self._shape
-        inside = ((index >= 0) & (index < shape)).all(-1)
-        index = torch.minimum(index.clamp(min=0), shape - 1)
-        flat = (index[..., 0] * shape[1] + index[..., 1]) * shape[2] + index[..., 2]
-        values = self._distances.view(-1)[flat]
-        return torch.where(inside, values, torch.full_like(values, FAR))
+    def _flat(self, index: torch.Tensor) -> torch.Tensor:
+        """Flat indices (...) of integral padded-grid indices (..., 3) held as floats."""
+        flat = index[..., 0] * self._strides[0] + index[..., 1] * self._strides[1]
+        return (flat + index[..., 2]).long()
 
     def penetration(self, centers: torch.Tensor) -> torch.Tensor:
-        """Return r + margin - distance (B, S') per checked sphere, m (> 0: collision)."""
-        return self._radius + self.margin - self.distance(centers[:, self._index])
+        """Return r + margin - distance (B, S) per sphere, m (> 0: collision; ignored < 0)."""
+        return self._radius + self.margin - self.distance(centers)
 
     def __call__(self, rollout) -> torch.Tensor:
         """Return the scene-collision cost (K, H) of a rollout."""

@@ -21,6 +21,9 @@ from storm_ros.robot.transforms import quat_xyzw_to_matrix
 from storm_ros.settings import settings_from_mapping
 import torch
 
+SPECIAL_SEQUENCES = 3
+"""Sequences sampled besides the noise and the zero-acceleration ones: mean, best, braking."""
+
 
 @dataclass(frozen=True)
 class RobotState:
@@ -145,13 +148,31 @@ class MPPIController:
         if changed and self.settings.reset_on_new_goal:
             self.reset()
 
-    def _sample(self) -> torch.Tensor:
-        """Return acceleration sequences (K, H, n): noise around the mean + special ones."""
+    def _braking(self, qd0: torch.Tensor) -> torch.Tensor:
+        """
+        Return the sequence (H, n) that stops every joint from qd0 (n,) rad/s.
+
+        It decelerates at the stop cost's acceleration (stop_acceleration_fraction
+        of the limits) until the joint is at rest, then applies zero.
+        """
+        deceleration = self.settings.stop_acceleration_fraction * self._acceleration_limit
+        stop_time = qd0.abs() / deceleration
+        starts = start_times(self.dt64).to(self.dtype)
+        braking = (stop_time[None] - starts[:, None]).clamp(min=0).minimum(self.dt[:, None])
+        return -torch.sign(qd0) * deceleration * braking / self.dt[:, None]
+
+    def _sample(self, qd0: torch.Tensor) -> torch.Tensor:
+        """
+        Return acceleration sequences (K, H, n): noise around the mean + special ones.
+
+        The special sequences are the mean itself, the previous best, one that
+        brakes to rest, and zero_acceleration_particles of zero acceleration.
+        """
         s = self.settings
-        special = 2 + s.zero_acceleration_particles
+        special = SPECIAL_SEQUENCES + s.zero_acceleration_particles
         noise = self.sampler.sample(s.num_particles - special, s.horizon)
         samples = self.mean + self.std * noise
-        extra = [self.mean[None], self.best[None],
+        extra = [self.mean[None], self.best[None], self._braking(qd0)[None],
                  torch.zeros(s.zero_acceleration_particles, s.horizon, self.robot.dof,
                              dtype=self.dtype, device=self.device)]
         samples = torch.cat([samples] + extra)
@@ -181,10 +202,13 @@ class MPPIController:
             self.best = shift_in_time(self.best, self.dt64, t - self._last_time)
         self._last_time = t
 
-        sequences = self._sample()
+        sequences = self._sample(self._tensor(state.qd))
         rollout, cost, terms = self.evaluate(state, sequences)
         total = cost @ self._discounts
-        weights = torch.softmax(-(total - total.min()) / s.temperature, dim=0)
+        excess = total - total.min()
+        # Relative: the median sample gets weight exp(-1 / temperature) of the best one.
+        scale = excess.median().clamp(min=1e-12) if s.relative_temperature else 1.0
+        weights = torch.softmax(-excess / (s.temperature * scale), dim=0)
         weighted_mean = torch.einsum('k,khn->hn', weights, sequences)
         if s.update_covariance:
             spread = torch.einsum('k,khn->n', weights, (sequences - self.mean).square())

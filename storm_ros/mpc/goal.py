@@ -4,7 +4,11 @@ import numpy as np
 
 
 class GoalError(ValueError):
-    """A goal the planner refuses, with the reason."""
+    """A goal the planner refuses, with the reason and its kind (frame, values, reach)."""
+
+    def __init__(self, kind: str, reason: str):
+        super().__init__(reason)
+        self.kind = kind
 
 
 def validate_goal(position, quaternion_xyzw, frame_id: str, base_frame: str,
@@ -17,16 +21,17 @@ def validate_goal(position, quaternion_xyzw, frame_id: str, base_frame: str,
     of ``reach_center`` (the shoulder), the sphere the arm can reach.
     """
     if frame_id not in ('', base_frame):
-        raise GoalError(f'goal frame {frame_id!r} is unknown (expected {base_frame!r})')
+        raise GoalError('frame',
+                        f'goal frame {frame_id!r} is unknown (expected {base_frame!r})')
     position = np.asarray(position, float)
     quaternion = np.asarray(quaternion_xyzw, float)
     if not (np.all(np.isfinite(position)) and np.all(np.isfinite(quaternion))):
-        raise GoalError('goal has NaN or infinite values')
+        raise GoalError('values', 'goal has NaN or infinite values')
     norm = np.linalg.norm(quaternion)
     if norm < 1e-6:
-        raise GoalError('goal orientation is a zero-norm quaternion')
+        raise GoalError('quaternion', 'goal orientation is a zero-norm quaternion')
     distance = np.linalg.norm(position - np.asarray(reach_center, float))
     if distance > max_reach:
-        raise GoalError(f'goal position {np.round(position, 3).tolist()} is {distance:.3f} m '
-                        f'from the shoulder, beyond the {max_reach} m reach')
+        raise GoalError('reach', f'goal position {np.round(position, 3).tolist()} is '
+                        f'{distance:.3f} m from the shoulder, beyond the {max_reach} m reach')
     return position, quaternion / norm

@@ -10,6 +10,7 @@ import numpy as np
 from storm_ros.collision.factory import make_self_collision
 from storm_ros.collision.scene_grid import DistanceGrid, SceneCollisionCost
 from storm_ros.mpc.controller import MPPIController, Plan, RobotState
+from storm_ros.mpc.costs.self_collision import SelfCollisionTerm
 from storm_ros.mpc.settings import CollisionSettings, MPPISettings
 from storm_ros.robot.model import RobotModel
 from storm_ros.robot.transforms import matrix_to_quat_xyzw
@@ -26,10 +27,10 @@ class Planner:
         self.controller = MPPIController(self.robot, settings)
         kinematics = self.controller.kinematics
         if collision.self_collision_model != 'none':
-            self.controller.costs.self_collision = make_self_collision(
+            self.controller.costs.self_collision = SelfCollisionTerm(make_self_collision(
                 collision.self_collision_model, self.robot, kinematics.device,
                 kinematics.dtype, collision.self_collision_margin,
-                fallback_to_analytic=collision.self_collision_fallback, logger=logger)
+                fallback_to_analytic=collision.self_collision_fallback, logger=logger))
         self.scene = SceneCollisionCost(kinematics, collision.scene_collision_margin,
                                         collision.scene_collision_mode,
                                         collision.scene_collision_interpolation)
@@ -40,7 +41,7 @@ class Planner:
         self.collision = collision
         self_term = self.controller.costs.self_collision
         if self_term is not None:
-            self_term.margin = collision.self_collision_margin
+            self_term.model.margin = collision.self_collision_margin
         self.scene.margin = collision.scene_collision_margin
         self.scene.mode = collision.scene_collision_mode
         self.scene.interpolation = collision.scene_collision_interpolation

@@ -47,6 +47,9 @@ class MPPISettings:
                                       'samples')
     covariance_step_size: float = setting('step size of the noise std update', 0.0, 1.0)
     temperature: float = setting('MPPI temperature beta of the softmax weights', 1e-6, 1e6)
+    relative_temperature: bool = setting('scale the temperature by the median minus the '
+                                         'minimum of the sampled costs, so the weights do not '
+                                         'depend on the cost scale or on colliding outliers')
     discount: float = setting('discount gamma of the cost-to-go', 0.0, 1.0)
     mean_step_size: float = setting('step size of the mean update', 0.0, 1.0)
     reset_on_new_goal: bool = setting('reset mean and noise when the goal changes')
@@ -81,8 +84,9 @@ class MPPISettings:
         if self.num_particles > self.max_particles:
             raise ValueError(f'num_particles {self.num_particles} exceeds max_particles '
                              f'{self.max_particles}')
-        if self.num_particles < self.zero_acceleration_particles + 2:
-            raise ValueError('num_particles must exceed zero_acceleration_particles + 2')
+        if self.num_particles < self.zero_acceleration_particles + 4:
+            raise ValueError('num_particles must exceed zero_acceleration_particles + 3 '
+                             '(the mean, the previous best and a braking sequence)')
         if self.max_dt < self.base_dt:
             raise ValueError('max_dt must be >= base_dt')
         if self.min_noise_std > self.noise_std:
@@ -108,7 +112,7 @@ class CollisionSettings:
     self_collision_fallback: bool = setting('use the analytic model if the learned weights '
                                             'cannot be loaded', read_only=True)
     self_collision_margin: float = setting('self-collision cost starts this far before '
-                                           'contact (m)', 0.0, 0.2)
+                                           'contact (m); it is 1 at contact', 0.001, 0.2)
     scene_collision_mode: str = setting('scene-collision cost: binary (paper), continuous '
                                         'penetration, or off',
                                         choices=('binary', 'continuous', 'off'))

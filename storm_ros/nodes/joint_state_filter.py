@@ -6,7 +6,10 @@ so the lockstep simulator never waits on it), with the input's header stamp and
 the joints in the model's order. Point 0 of the latest /storm/command gives
 the acceleration of the prediction. Rejected input (missing or unknown joints,
 NaN, non-increasing stamps, bad commands) costs one log line per kind per
-second and shows in /diagnostics; the estimate stays as it was.
+second and shows in /diagnostics; the estimate stays as it was. A message
+with exactly the last accepted stamp is the lockstep simulator re-sending a
+tick's state (its first may have gone out before every subscriber matched):
+the last output goes out again.
 """
 
 import numpy as np
@@ -49,6 +52,7 @@ class JointStateFilterNode(Node):
                                              on_change=self._on_settings)
         self.filter = PredictiveEmaFilter(self.parameters.current, len(self.names))
         self.reporter = FaultReporter(self)
+        self._last_output = None
         self.publisher = self.create_publisher(JointState, '/storm/joint_states_filtered', SENSOR)
         self.create_subscription(JointState, '/joint_states', self._on_joint_state, SENSOR)
         self.create_subscription(JointTrajectory, '/storm/command', self._on_command, RELIABLE)
@@ -58,6 +62,10 @@ class JointStateFilterNode(Node):
 
     def _on_joint_state(self, msg: JointState) -> None:
         self.reporter.count('received')
+        if self._last_output is not None and msg.header.stamp == self._last_output.header.stamp:
+            self.publisher.publish(self._last_output)
+            self.reporter.count('repeated')
+            return
         try:
             position, velocity, effort = joint_state_arrays(msg, self.names)
             if velocity is None:
@@ -76,8 +84,9 @@ class JointStateFilterNode(Node):
                 'reset', f'measured position {state.innovation:.3f} rad from the prediction '
                 f'(> {self.filter.settings.reset_threshold} rad): filter reset to the '
                 'measurement', rejected=False)
-        self.publisher.publish(make_joint_state(self.names, msg.header.stamp, state.position,
-                                                state.velocity, effort))
+        self._last_output = make_joint_state(self.names, msg.header.stamp, state.position,
+                                             state.velocity, effort)
+        self.publisher.publish(self._last_output)
         self.reporter.count('published')
 
     def _on_command(self, msg: JointTrajectory) -> None:

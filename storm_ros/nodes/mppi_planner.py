@@ -25,7 +25,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import ColorRGBA
 from storm_ros.collision.scene_grid import DistanceGrid
-from storm_ros.mpc.goal import GoalError, validate_goal
+from storm_ros.mpc.goal import validate_goal
 from storm_ros.mpc.settings import (
     CollisionSettings, MPPISettings, PLANNER_FILE, PLANNER_NODE)
 from storm_ros.mpc.worker import PlannerWorker
@@ -137,8 +137,9 @@ class MPPIPlannerNode(Node):
             position, quaternion = validate_goal(position, quaternion, msg.header.frame_id,
                                                  options.base_frame, self._shoulder,
                                                  options.max_reach)
-        except (ValueError, GoalError) as exc:
-            self.reporter.fault('goal', f'goal refused, keeping the previous one: {exc}')
+        except ValueError as exc:  # GoalError included
+            kind = getattr(exc, 'kind', 'values')
+            self.reporter.fault(f'goal {kind}', f'goal refused, keeping the previous one: {exc}')
             return
         with self._lock:
             self._goal = (position, quaternion)
@@ -160,6 +161,12 @@ class MPPIPlannerNode(Node):
             self._last_state_stamp = stamp
             self._last_q = q
             if stamp + 1e-6 < self._next_tick:
+                plan = self._last_plan
+                if plan is not None and abs(plan.time - stamp) < 1e-6 and not self._stale:
+                    # The lockstep simulator re-sends a tick's state while it waits:
+                    # the command for it may have been lost, send it again.
+                    self.command_publisher.publish(self._command(plan,
+                                                                 seconds_to_stamp(plan.time)))
                 return
             period = self.mppi.current.control_period
             self._next_tick = (math.floor(stamp / period + 1e-6) + 1) * period

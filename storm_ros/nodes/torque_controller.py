@@ -14,9 +14,10 @@ would subscribe to its own 1 kHz /clock: measured 21 % -> 45 % of a core).
 ``mode: realtime`` paces the physics at 1 kHz against the wall clock;
 ``mode: lockstep`` publishes the state of each control tick t_k and waits for
 a valid command stamped at or after t_k (at most ``lockstep_timeout`` of wall
-time) before simulating on to t_k+1. After a timeout the planner counts as
-absent: the cell runs at wall-clock pace (the watchdog brakes and holds) until
-the next accepted command, then waits at every tick again. A dead planner thus
+time; ``lockstep_startup_timeout`` for the very first command, while the
+planner starts) before simulating on to t_k+1. After a timeout the planner
+counts as absent: the cell runs at wall-clock pace (the watchdog brakes and holds) until
+the next well-formed command, then waits at every tick again. A dead planner thus
 never freezes the cell, and a restarted one picks lockstep up by itself.
 
 Physics runs in its own thread; ROS callbacks (commands, reset, parameter
@@ -26,7 +27,9 @@ timer also wakes the executor regularly, which lets rclpy's signal handling
 run even when no message arrives.
 """
 
+from collections import deque
 from dataclasses import dataclass
+import math
 import queue
 import threading
 import time
@@ -42,7 +45,8 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, PointCloud2
 from std_srvs.srv import Trigger
 from storm_ros.camera import CameraSettings, load_camera_settings
-from storm_ros.control.controller import ACCEPTED, ControllerSettings, HOLDING, TRACKING
+from storm_ros.control.controller import (
+    ACCEPTED, ControllerSettings, HOLDING, STALE, TRACKING)
 from storm_ros.control.reference import JointCommand
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import seconds_to_stamp, stamp_to_seconds, xyz_to_cloud
@@ -60,6 +64,10 @@ from trajectory_msgs.msg import JointTrajectory
 QUEUE_POLL = 0.1
 """Longest wall time (s) the physics thread blocks without checking for shutdown."""
 
+RESEND_PERIOD = 1.0
+"""Lockstep: wall time (s) between re-sends of the state of a tick still waiting for its
+command (the first may have gone out before every subscriber matched)."""
+
 
 @dataclass(frozen=True)
 class TorqueControllerSettings:
@@ -72,6 +80,9 @@ class TorqueControllerSettings:
                                     0.001, 1.0, read_only=True)
     lockstep_timeout: float = setting('lockstep: longest wall-clock wait for the command of a '
                                       'tick (s)', 0.001, 3600.0)
+    lockstep_startup_timeout: float = setting('lockstep: longest wall-clock wait for the very '
+                                              'first command, while the planner starts (s)',
+                                              0.001, 3600.0)
     camera_mode: str = setting('stream: clouds at camera_rate; latched: one transient-local '
                                'cloud after start-up and each reset; disabled',
                                choices=('stream', 'latched', 'disabled'), read_only=True)
@@ -141,7 +152,9 @@ class TorqueControllerNode(Node):
         self._physics_steps = 0
         self._lockstep_timeouts = 0
         self._wait_started = None
-        self._planner_absent = None  # accepted-command count when lockstep gave up waiting
+        self._last_publish = -math.inf
+        self._planner_absent = None  # well-formed command count when lockstep gave up waiting
+        self._command_latency = deque(maxlen=200)  # sim time at receipt - command stamp, s
         self._camera_ms = float('nan')
         self._pacer = RealtimePacer(self.cell.simulator.timestep)
         self._camera_due = Periodic()
@@ -206,6 +219,7 @@ class TorqueControllerNode(Node):
         except ValueError as exc:
             self._queue(self.cell.reject, str(exc))
             return
+        self._command_latency.append(self.cell.time - command.stamp)
         self._queue(self.cell.submit, command)
 
     def _on_reset(self, request: Trigger.Request, response: Trigger.Response):
@@ -264,25 +278,38 @@ class TorqueControllerNode(Node):
         cell = self.cell
         self._apply_queued(0.0)
         if self._planner_absent is not None:
-            if cell.counters[ACCEPTED] == self._planner_absent:
+            if self._well_formed_commands() == self._planner_absent:
                 self._realtime()  # no planner: run on at wall-clock pace, the watchdog rules
                 return
             self._planner_absent = None
         if cell.at_tick() and not cell.command_ready():
             if self._wait_started is None or self._wait_started[0] != cell.time:
                 self._wait_started = (cell.time, time.monotonic())
-            remaining = self._wait_started[1] + self.settings.lockstep_timeout - time.monotonic()
+            timeout = (self.settings.lockstep_timeout if cell.counters[ACCEPTED]
+                       else self.settings.lockstep_startup_timeout)
+            remaining = self._wait_started[1] + timeout - time.monotonic()
             if remaining > 0:
+                if time.monotonic() - self._last_publish > RESEND_PERIOD:
+                    self._publish_state(resend=True)
                 self._apply_queued(min(remaining, QUEUE_POLL))
                 return
             self._lockstep_timeouts += 1
-            self._planner_absent = cell.counters[ACCEPTED]
+            self._planner_absent = self._well_formed_commands()
             self._pacer.start(cell.time)
             self.get_logger().warning(
                 f'lockstep: no command for t = {cell.time:.3f} s within '
-                f'{self.settings.lockstep_timeout} s: running at wall-clock pace until one '
+                f'{timeout} s: running at wall-clock pace until one '
                 'arrives')
         self._advance()
+
+    def _well_formed_commands(self) -> int:
+        """
+        Count the commands received so far that were accepted or merely stale.
+
+        A stale one ends planner-absent mode too: at wall-clock pace a planner
+        slower than command_timeout only ever delivers stale commands.
+        """
+        return self.cell.counters[ACCEPTED] + self.cell.counters[STALE]
 
     def _realtime(self) -> None:
         for _ in range(self._pacer.due(self.cell.time)):
@@ -299,17 +326,20 @@ class TorqueControllerNode(Node):
                 cell.time, 1.0 / self.settings.camera_rate):
             self._publish_cloud(self._render())
 
-    def _publish_state(self) -> None:
-        cell = self.cell
-        stamp = seconds_to_stamp(cell.time)
-        position, velocity = cell.simulator.measure()
-        msg = self._joint_state
-        msg.header.stamp = stamp
-        msg.position, msg.velocity = position.tolist(), velocity.tolist()
-        msg.effort = cell.simulator.torque.tolist()
-        self._state_pub.publish(msg)
-        self._clock_msg.clock = stamp
+    def _publish_state(self, resend: bool = False) -> None:
+        """Publish /joint_states and /clock for the current time (resend: the same again)."""
+        if not resend:
+            cell = self.cell
+            stamp = seconds_to_stamp(cell.time)
+            position, velocity = cell.simulator.measure()
+            msg = self._joint_state
+            msg.header.stamp = stamp
+            msg.position, msg.velocity = position.tolist(), velocity.tolist()
+            msg.effort = cell.simulator.torque.tolist()
+            self._clock_msg.clock = stamp
+        self._state_pub.publish(self._joint_state)
         self._clock_pub.publish(self._clock_msg)
+        self._last_publish = time.monotonic()
 
     def _render(self) -> DepthFrame:
         start = time.perf_counter()
@@ -329,6 +359,14 @@ class TorqueControllerNode(Node):
         msg.is_dense = False
         self._cloud_pub.publish(msg)
 
+    def _latency_values(self) -> dict:
+        """Return median/p95 of state stamp -> command received (sim time; wall in realtime)."""
+        latency = np.array(self._command_latency) * 1e3
+        if not len(latency):
+            return {}
+        return {'command_latency_median_ms': f'{np.median(latency):.2f}',
+                'command_latency_p95_ms': f'{np.percentile(latency, 95):.2f}'}
+
     def _publish_diagnostics(self) -> None:
         cell = self.cell
         rate, factor = self._meter.read(self._physics_steps, cell.time)
@@ -341,6 +379,7 @@ class TorqueControllerNode(Node):
             'lockstep_timeouts': self._lockstep_timeouts,
             'realtime_dropped_s': f'{self._pacer.dropped:.3f}',
             'camera_render_ms': f'{self._camera_ms:.2f}',
+            **self._latency_values(),
             **{f'{key}_steps' if 'contact' in key else f'commands_{key}': value
                for key, value in sorted(cell.counters.items())}}
         fault = contacts.total > 0 or (controller.state != TRACKING and not (

@@ -1,0 +1,86 @@
+"""
+The whole cell in realtime mode: achieved planner rate and command latency.
+
+Starts the four nodes (torque_controller realtime), keeps the arm moving
+between two goals, and for each particle count (set live with a parameter
+client, as ``ros2 param set`` would) measures over a window of sim time: the
+rate of commands the controller receives, the latency from the state stamp to
+the command's arrival at the controller (median / p95), and the worker's
+compute time. Prints the largest particle count that sustains the control rate.
+"""
+
+import random
+import time
+
+import numpy as np
+from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
+from rcl_interfaces.srv import SetParameters
+from storm_ros.bench.timing import machine
+from storm_ros.cell import Cell
+from storm_ros.cell_monitor import CellMonitor
+from storm_ros.demo import load_goals
+from storm_ros.mpc.settings import MPPISettings
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument('--particles', type=int, nargs='+', default=[100, 200, 300, 500])
+    parser.add_argument('--window', type=float, default=4.0, help='s of sim time per count')
+    parser.add_argument('--worker-threads', type=int, default=None,
+                        help='torch threads of the planner worker (default: config/planner.yaml)')
+
+
+def set_particles(monitor: CellMonitor, count: int) -> bool:
+    client = monitor.node.create_client(SetParameters, '/mppi_planner/set_parameters')
+    client.wait_for_service(timeout_sec=30.0)
+    value = ParameterValue(type=ParameterType.PARAMETER_INTEGER, integer_value=count)
+    future = client.call_async(SetParameters.Request(
+        parameters=[Parameter(name='num_particles', value=value)]))
+    monitor.wait_for(future.done, 30.0, 'set_parameters')
+    monitor.node.destroy_client(client)
+    return future.result().results[0].successful
+
+
+def values_of(monitor: CellMonitor, suffix: str) -> dict:
+    return next((v for name, v in monitor.diagnostics.items() if name.endswith(suffix)), {})
+
+
+def run(args) -> None:
+    domain = random.randint(1, 200)
+    planner = {'num_particles': args.particles[0]}
+    if args.worker_threads is not None:
+        planner['worker_threads'] = args.worker_threads
+    cell = Cell(domain, lockstep=False, parameters={'mppi_planner': planner})
+    monitor = CellMonitor(domain)
+    period = MPPISettings.defaults().control_period
+    goals = load_goals()
+    print(f'machine: {machine()}')
+    print(f'task: the four cell nodes, realtime, full cost stack, horizon '
+          f'{MPPISettings.defaults().horizon}; target {1 / period:.0f} Hz')
+    sustained = None
+    try:
+        monitor.wait_until_ready(timeout=240.0, cell=cell)
+        for index, count in enumerate(args.particles):
+            assert set_particles(monitor, count), f'num_particles {count} refused'
+            goal = goals[index % len(goals)]
+            monitor.send_goal(goal['position'], goal['orientation'])
+            start = monitor.sim_time() + 1.0
+            monitor.wait_for(lambda: monitor.sim_time() >= start + args.window,
+                             60.0 + 10 * args.window, 'the measuring window')
+            stamps = np.array([t for t, _ in monitor.commands()
+                               if start <= t <= start + args.window])
+            rate = (len(stamps) - 1) / (stamps[-1] - stamps[0]) if len(stamps) > 1 else 0.0
+            time.sleep(1.5)  # diagnostics are published once per second
+            controller = values_of(monitor, 'simulator')
+            planner = values_of(monitor, 'mppi_planner/controller')
+            print(f'particles {count:5d}  commands {rate:6.1f} Hz  latency state->controller '
+                  f'median {controller.get("command_latency_median_ms", "n/a")} ms '
+                  f'p95 {controller.get("command_latency_p95_ms", "n/a")} ms  worker step '
+                  f'median {planner.get("latency_median_ms", "n/a")} ms '
+                  f'p95 {planner.get("latency_p95_ms", "n/a")} ms  real-time factor '
+                  f'{controller.get("real_time_factor", "n/a")}', flush=True)
+            if rate >= 0.98 / period:
+                sustained = count
+        print(f'largest particle count sustaining {1 / period:.0f} Hz: {sustained}')
+    finally:
+        monitor.close()
+        cell.stop()

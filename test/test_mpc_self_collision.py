@@ -1,0 +1,49 @@
+"""Self-colliding targets in the kinematic closed loop (paper Table 3)."""
+
+import dataclasses
+
+from conftest import load_test_data
+import numpy as np
+import pytest
+from storm_ros.collision.analytic import AnalyticSelfCollision
+from storm_ros.collision.factory import make_self_collision
+from storm_ros.mpc.controller import MPPIController
+from storm_ros.mpc.costs.self_collision import SelfCollisionTerm
+from storm_ros.mpc.harness import KinematicHarness
+from storm_ros.mpc.settings import CollisionSettings, MPPISettings
+import torch
+
+TARGETS = load_test_data('self_collision_targets.yaml')['targets']
+DURATION = 4.0  # s of simulated time per target
+
+
+def steps_in_self_collision(robot, weight, target, stop_at_first=False):
+    """Run the target with collision weight ``weight``; count the steps in self-collision."""
+    settings = dataclasses.replace(MPPISettings.defaults(), collision_weight=weight)
+    collision = CollisionSettings.defaults()
+    term = SelfCollisionTerm(make_self_collision(collision.self_collision_model, robot,
+                                                 margin=collision.self_collision_margin))
+    controller = MPPIController(robot, settings, self_collision=term)
+    controller.set_goal(target['position'], target['quaternion_xyzw'])
+    harness = KinematicHarness(controller, robot.ready)
+    exact = AnalyticSelfCollision(robot, dtype=torch.float64)
+    colliding = []
+
+    def stop_when(_position, _quaternion, state):
+        colliding.append(float(exact.penetration(torch.as_tensor(state.q[None]))[0]) > 0)
+        return stop_at_first and colliding[-1]
+    trace = harness.run(DURATION, stop_when=stop_when).arrays()
+    return int(np.sum(colliding)), trace
+
+
+@pytest.mark.parametrize('index', range(len(TARGETS)))
+def test_self_collision_cost_keeps_the_arm_out_of_self_collision(robot, index):
+    count, trace = steps_in_self_collision(robot, 50.0, TARGETS[index])
+    assert count == 0, f'{count} steps in self-collision with weight 50'
+    assert robot.limits.within_position(trace['q']).all()
+
+
+@pytest.mark.parametrize('index', range(len(TARGETS)))
+def test_without_the_cost_the_arm_enters_self_collision(robot, index):
+    count, _ = steps_in_self_collision(robot, 0.0, TARGETS[index], stop_at_first=True)
+    assert count > 0, 'weight 0 never reached self-collision'
