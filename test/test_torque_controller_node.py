@@ -333,3 +333,21 @@ def test_latched_cloud_for_a_late_subscriber(robot):
     finally:
         peer.close()
         node.stop()
+
+
+def test_lockstep_waits_for_the_first_command_and_resends_the_state(robot):
+    domain = fresh_domain_id()
+    node = NodeProcess(NODE, domain, parameters={
+        'mode': 'lockstep', 'lockstep_timeout': 0.2, 'lockstep_startup_timeout': 60.0,
+        'camera_mode': 'disabled'})
+    peer = Peer(domain, 'late_planner')
+    try:
+        states = []
+        peer.node.create_subscription(JointState, '/joint_states', states.append, SENSOR)
+        peer.wait_for(lambda: len(states) >= 2, 30.0, 're-sent states of the first tick')
+        peer.spin_for(1.0)  # five lockstep_timeouts: only the start-up wait applies
+        assert {stamp_to_seconds(s.header.stamp) for s in states} == {0.0}
+        assert node.alive()
+    finally:
+        peer.close()
+        node.stop()
