@@ -15,14 +15,11 @@ from storm_ros.mpc.costs.stack import CollisionTerm, CostStack
 from storm_ros.mpc.rollout import integrate, Rollout
 from storm_ros.mpc.sampling import NoiseSampler
 from storm_ros.mpc.schedule import resample, shift_in_time, start_times, time_steps
-from storm_ros.mpc.settings import MPPISettings
+from storm_ros.mpc.settings import MPPISettings, SPECIAL_SEQUENCES
 from storm_ros.robot.model import RobotModel
 from storm_ros.robot.transforms import quat_xyzw_to_matrix
 from storm_ros.settings import settings_from_mapping
 import torch
-
-SPECIAL_SEQUENCES = 3
-"""Sequences sampled besides the noise and the zero-acceleration ones: mean, best, braking."""
 
 
 @dataclass(frozen=True)

@@ -13,6 +13,9 @@ from storm_ros.settings import load_settings, setting
 PLANNER_FILE = 'config/planner.yaml'
 PLANNER_NODE = 'mppi_planner'
 
+SPECIAL_SEQUENCES = 3
+"""Sequences sampled besides the noise and the zero-acceleration ones: mean, best, braking."""
+
 
 @dataclass(frozen=True)
 class MPPISettings:
@@ -84,9 +87,10 @@ class MPPISettings:
         if self.num_particles > self.max_particles:
             raise ValueError(f'num_particles {self.num_particles} exceeds max_particles '
                              f'{self.max_particles}')
-        if self.num_particles < self.zero_acceleration_particles + 4:
-            raise ValueError('num_particles must exceed zero_acceleration_particles + 3 '
-                             '(the mean, the previous best and a braking sequence)')
+        if self.num_particles <= self.zero_acceleration_particles + SPECIAL_SEQUENCES:
+            raise ValueError(f'num_particles must exceed zero_acceleration_particles + '
+                             f'{SPECIAL_SEQUENCES} (the mean, the previous best and a braking '
+                             'sequence)')
         if self.max_dt < self.base_dt:
             raise ValueError('max_dt must be >= base_dt')
         if self.min_noise_std > self.noise_std:
