@@ -96,6 +96,16 @@ class LockstepPlanner(Peer):
         assert result.successful == expect_success, result.reason
         return result.reason
 
+    def ramp_first_joint(self, seconds: float) -> None:
+        """Hold briefly, then move joint 1 at 0.5 rad/s (away from its limit) for ``seconds``."""
+        self.hold_here()
+        self.run_until(self.time + 0.02)
+        start, q0 = self.time, np.array(self.states[-1].position)
+        speed = np.zeros(len(q0))
+        speed[0] = 0.5 if q0[0] < 1.0 else -0.5
+        self.reference = lambda t: (q0 + speed * (t - start), speed, np.zeros(len(q0)))
+        self.run_until(start + seconds)
+
     def hold_here(self) -> None:
         """Command holding the newest measured position from now on."""
         q = np.array(self.states[-1].position)
@@ -254,13 +264,7 @@ def brake_lines(node) -> list[str]:
 def test_bad_command_brakes_with_one_log_line(cell, robot, fault):
     node, planner = cell
     before = len(brake_lines(node))
-    planner.hold_here()
-    planner.run_until(planner.time + 0.02)
-    start, q0 = planner.time, np.array(planner.states[-1].position)
-    speed = np.zeros(robot.dof)
-    speed[0] = 0.5 if q0[0] < 1.0 else -0.5
-    planner.reference = lambda t: (q0 + speed * (t - start), speed, np.zeros(robot.dof))
-    planner.run_until(start + 0.2)
+    planner.ramp_first_joint(0.2)
 
     def spoil(msg):
         if fault == 'nan':
@@ -288,13 +292,7 @@ def test_bad_command_brakes_with_one_log_line(cell, robot, fault):
 
 def test_reset_service_puts_the_arm_back(cell, robot):
     node, planner = cell
-    planner.hold_here()
-    planner.run_until(planner.time + 0.02)
-    start, q0 = planner.time, np.array(planner.states[-1].position)
-    speed = np.zeros(robot.dof)
-    speed[0] = 0.5 if q0[0] < 1.0 else -0.5
-    planner.reference = lambda t: (q0 + speed * (t - start), speed, np.zeros(robot.dof))
-    planner.run_until(start + 0.3)
+    planner.ramp_first_joint(0.3)
     assert np.abs(np.array(planner.states[-1].position) - robot.ready).max() > 0.1
     planner.reference = None
     planner.set_parameter('lockstep_timeout', 60.0)

@@ -16,6 +16,7 @@ import time
 import traceback
 
 import numpy as np
+from storm_ros.mpc.controller import Plan
 
 COST_TERMS = ('pose', 'stop', 'velocity', 'joint_limits', 'manipulability',
               'self_collision', 'scene_collision')
@@ -23,29 +24,15 @@ BEST_ROLLOUTS = 5
 
 
 @dataclass
-class PlanOutput:
+class PlanOutput(Plan):
     """
-    A plan read back from the worker (numpy copies).
+    A Plan read back from the worker (numpy copies), with its bookkeeping.
 
-    seq: the request it answers; time: state stamp (s); qdd (n,): command
-    acceleration; step_times (H,), mean_q/mean_qd/mean_qdd (H, n): mean
-    trajectory; best_ee_positions (5, H, 3); costs: weighted terms of the
-    cheapest rollout; total_cost; compute_time (s) of the step in the worker;
+    seq: the request it answers; compute_time (s) of the step in the worker;
     settings_version: the last settings update applied before this step.
     """
 
     seq: int
-    time: float
-    q: np.ndarray
-    qd: np.ndarray
-    qdd: np.ndarray
-    step_times: np.ndarray
-    mean_q: np.ndarray
-    mean_qd: np.ndarray
-    mean_qdd: np.ndarray
-    best_ee_positions: np.ndarray
-    costs: dict
-    total_cost: float
     compute_time: float
     settings_version: int
 
