@@ -6,6 +6,7 @@ from setuptools import find_packages, setup
 
 PACKAGE = 'storm_ros'
 NODES = {
+    'bag_recorder': 'storm_ros.nodes.bag_recorder:main',
     'joint_state_filter': 'storm_ros.nodes.joint_state_filter:main',
     'mppi_planner': 'storm_ros.nodes.mppi_planner:main',
     'pointcloud_filter': 'storm_ros.nodes.pointcloud_filter:main',

@@ -38,6 +38,14 @@ mppi_planner:
     manipulability_weight: 10.0
     manipulability_threshold: 0.05
     collision_weight: 1000.0
+    # Task: reach, or balance (ball on the hand-held tray of balance_scene_file; the
+    # evaluation's settings are config/balance.yaml).
+    task: reach
+    balance_scene_file: config/scene_balance.yaml
+    ball_weight: 300.0
+    tray_tilt_limit: 0.1
+    tray_tilt_weight: 100.0
+    ball_timeout: 0.2
     device: cpu
     # Collision terms (storm_ros.mpc.settings.CollisionSettings).
     self_collision_model: learned
@@ -57,3 +65,8 @@ mppi_planner:
     markers_period: 0.1
     diagnostics_period: 1.0
     worker_threads: 1
+    # Ball tracker (task balance): the measurement noise of the simulated perception
+    # (torque_controller sim.ball_position_noise), white-noise acceleration, restart gate.
+    ball_measurement_noise: 0.002
+    ball_acceleration_noise: 0.5
+    ball_gate: 0.03

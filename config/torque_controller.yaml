@@ -18,6 +18,9 @@ torque_controller:
     camera_rate: 15.0
     # Period of /diagnostics (s of steady wall time): physics rate, real-time factor, watchdog.
     diagnostics_period: 1.0
+    # Scenes with a ball: rate of /ball/position and /ball/ground_truth (Hz of sim time),
+    # the paper's 30 Hz perception.
+    ball_rate: 30.0
     controller:
       # Kp: franka_ros joint impedance example (Nm/rad). Kd (Nm s/rad): critical damping
       # 2 sqrt(Kp M_ii) at the ready pose with the rotor inertia below (the example's
@@ -42,6 +45,9 @@ torque_controller:
       position_noise: 1.0e-4
       velocity_noise: 0.02
       noise_seed: 0
+      # Noise of the measured ball position (scenes with a ball), per axis (m): a
+      # blob tracker on an aligned depth image, as in the paper's perception.
+      ball_position_noise: 0.002
     # Depth camera errors: range noise along each ray (m), share of pixels with no return.
     depth:
       range_noise: 0.002

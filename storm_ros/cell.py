@@ -73,14 +73,25 @@ class NodeProcess:
 
 
 class Cell:
-    """The four cell nodes; ``parameters`` maps a node name to its ``-p`` overrides."""
+    """
+    The four cell nodes; ``parameters`` maps a node name to its ``-p`` overrides.
+
+    With ``bag`` (a folder that must not exist yet) a bag_recorder starts first
+    records there until ``stop()`` (config/bag_recorder.yaml's topics unless
+    ``parameters['bag_recorder']`` says otherwise).
+    """
 
     def __init__(self, domain_id: int, lockstep: bool, parameters: dict | None = None,
-                 log_dir: str | Path | None = None, nodes=CELL_NODES):
+                 log_dir: str | Path | None = None, nodes=CELL_NODES,
+                 bag: str | Path | None = None):
         self.domain_id = domain_id
         self.log_dir = Path(log_dir or tempfile.mkdtemp(prefix='storm_ros-cell-'))
         self.processes: dict[str, NodeProcess] = {}
         parameters = parameters or {}
+        if bag is not None:
+            nodes = ('bag_recorder', *nodes)
+            parameters = {**parameters, 'bag_recorder': {
+                'output': str(bag), **parameters.get('bag_recorder', {})}}
         for node in nodes:
             self.start(node, {**self.time_parameters(node, lockstep), **parameters.get(node, {})})
 
@@ -89,6 +100,8 @@ class Cell:
         """Return the time-mode parameters of a node: the simulator is the clock."""
         if node == 'torque_controller':
             return {'mode': 'lockstep' if lockstep else 'realtime'}
+        if node == 'bag_recorder':
+            return {}  # receive times on the system clock, as ros2 bag record
         return {'use_sim_time': True}
 
     def start(self, node: str, parameters: dict) -> NodeProcess:

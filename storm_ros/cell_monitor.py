@@ -15,15 +15,19 @@ import time
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 import numpy as np
+from rcl_interfaces.msg import SetParametersResult
+from rcl_interfaces.srv import SetParameters
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
+from std_srvs.srv import Trigger
+from storm_ros.collision.clearance import Clearance
 from storm_ros.nodes.messages import arrays_to_pose, pose_to_arrays, stamp_to_seconds
 from storm_ros.nodes.qos import RELIABLE
 from storm_ros.robot.model import RobotModel
 from storm_ros.robot.transforms import quaternion_error_percent
 from storm_ros.sim.scene import Scene
-import torch
 from trajectory_msgs.msg import JointTrajectory
 
 
@@ -33,9 +37,7 @@ class CellMonitor:
     def __init__(self, domain_id: int, scene: Scene | None = None):
         self.robot = RobotModel.load()
         self.scene = scene or Scene.load()
-        self._kinematics = self.robot.kinematics(dtype=torch.float64)
-        moving = [i for i, link in enumerate(self.robot.spheres.link) if link != 'panda_link0']
-        self._moving = np.array(moving)
+        self._clearance_model = Clearance(self.robot, self.scene)
         self._lock = threading.Lock()
         self._time = 0.0
         self._ee = None
@@ -75,11 +77,7 @@ class CellMonitor:
     def _on_command(self, msg: JointTrajectory) -> None:
         index = {name: i for i, name in enumerate(msg.joint_names)}
         q = np.array([msg.points[0].positions[index[name]] for name in self.robot.joint_names])
-        centres = self._kinematics(torch.as_tensor(q[None]), jacobian=False).sphere_centers[0]
-        centres = centres.numpy()[self._moving]
-        radius = self.robot.spheres.radius[self._moving]
-        clearance = min(float(np.min(item.signed_distance(centres) - radius))
-                        for item in self.scene.obstacles) if self.scene.obstacles else np.inf
+        clearance = float(self._clearance_model.obstacles(q[None])[0])
         stamp = stamp_to_seconds(msg.header.stamp)
         with self._lock:
             self._clearance.append((stamp, clearance))
@@ -115,11 +113,18 @@ class CellMonitor:
         raise TimeoutError(f'timed out after {wall_timeout} s waiting for {what}')
 
     def wait_until_ready(self, timeout: float, cell=None) -> None:
-        """Wait until the planner publishes end-effector poses (and every node lives)."""
+        """
+        Wait until the planner publishes end-effector poses (and every node lives).
+
+        With a bag_recorder in the cell, also until it has subscribed to the goals.
+        """
+        goal_subscribers = 2 if cell is not None and 'bag_recorder' in cell.processes else 1
+
         def ready():
             if cell is not None and cell.dead():
                 raise RuntimeError(f'cell nodes exited: {cell.dead()} (logs: {cell.log_dir})')
-            return self.ee_pose() is not None
+            return (self.ee_pose() is not None
+                    and self.subscribers('/goal_pose') >= goal_subscribers)
         self.wait_for(ready, timeout, 'the planner to start')
 
     def send_goal(self, position, orientation, frame_id: str = 'panda_link0') -> None:
@@ -171,6 +176,36 @@ class CellMonitor:
         if 'latency_median_ms' not in values:
             return 'n/a'
         return f'{values["latency_median_ms"]} / {values["latency_p95_ms"]} ms'
+
+    def call(self, service_type, name: str, request, timeout: float = 30.0):
+        """Call a service of the cell and return its response (TimeoutError if none)."""
+        client = self.node.create_client(service_type, name)
+        try:
+            if not client.wait_for_service(timeout_sec=timeout):
+                raise TimeoutError(f'service {name} is not available')
+            future = client.call_async(request)
+            self.wait_for(future.done, timeout, name)
+            return future.result()
+        finally:
+            self.node.destroy_client(client)
+
+    def set_parameters(self, node: str, values: dict) -> list[SetParametersResult]:
+        """Set parameters of a cell node, as ``ros2 param set``; return the node's answers."""
+        request = SetParameters.Request(
+            parameters=[Parameter(name, value=value).to_parameter_msg()
+                        for name, value in values.items()])
+        return self.call(SetParameters, f'/{node}/set_parameters', request).results
+
+    def reset_arm(self) -> str:
+        """Put the simulated arm back at its initial configuration; return the reply."""
+        response = self.call(Trigger, '/torque_controller/reset', Trigger.Request())
+        if not response.success:
+            raise RuntimeError(f'reset failed: {response.message}')
+        return response.message
+
+    def subscribers(self, topic: str) -> int:
+        """Return how many subscriptions match ``topic`` in the graph."""
+        return self.node.count_subscribers(topic)
 
     def close(self) -> None:
         self.executor.shutdown()

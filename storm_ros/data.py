@@ -13,6 +13,8 @@ checkout:
 from importlib import metadata
 from pathlib import Path
 
+import yaml
+
 PACKAGE_NAME = 'storm_ros'
 
 
@@ -68,3 +70,9 @@ def data_path(relative: str) -> Path:
             return path
     searched = ', '.join(str(share) for share in candidates) or 'no share directory found'
     raise DataFileError(f'{PACKAGE_NAME} data file {relative!r} not found (searched: {searched})')
+
+
+def load_yaml(relative: str):
+    """Read a YAML data file of the package (path relative to the share directory)."""
+    with open(data_path(relative)) as stream:
+        return yaml.safe_load(stream)

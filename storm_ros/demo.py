@@ -2,7 +2,7 @@
 The simulated cell doing its main job: reaching goal poses around obstacles.
 
 Starts torque_controller (MuJoCo, realtime unless --lockstep), joint_state_filter,
-pointcloud_filter and mppi_planner as separate processes, sends the goals of
+pointcloud_filter, mppi_planner and bag_recorder as separate processes, sends the goals of
 config/demo_goals.yaml one after the other on /goal_pose, and prints per goal
 the position / orientation error, time to reach, smallest clearance between the
 robot's spheres and the scene obstacles, and the planner's latency.
@@ -10,13 +10,13 @@ robot's spheres and the scene obstacles, and the planner's latency.
 
 import argparse
 from dataclasses import dataclass
+from datetime import datetime
 import random
 import time
 
 from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor
-from storm_ros.data import data_path
-import yaml
+from storm_ros.data import load_yaml
 
 
 @dataclass
@@ -33,8 +33,7 @@ class GoalResult:
 
 def load_goals() -> list[dict]:
     """Read config/demo_goals.yaml."""
-    with open(data_path('config/demo_goals.yaml')) as stream:
-        return yaml.safe_load(stream)['goals']
+    return load_yaml('config/demo_goals.yaml')['goals']
 
 
 def run_goals(monitor: CellMonitor, goals, timeout: float, position_tolerance: float,
@@ -69,11 +68,15 @@ def main(argv=None) -> int:
     parser.add_argument('--timeout', type=float, default=15.0,
                         help='give up on a goal after this long (s of sim time)')
     parser.add_argument('--domain-id', type=int, default=None)
+    parser.add_argument('--bag', default=None,
+                        help='record the run into this bag folder (default: '
+                        'bags/demo_<date>_<time>)')
     args = parser.parse_args(argv)
     domain = args.domain_id if args.domain_id is not None else random.randint(1, 200)
-    cell = Cell(domain, lockstep=args.lockstep)
+    bag = args.bag or datetime.now().strftime('bags/demo_%Y%m%d_%H%M%S')
+    cell = Cell(domain, lockstep=args.lockstep, bag=bag)
     print(f'cell started (ROS_DOMAIN_ID={domain}, {"lockstep" if args.lockstep else "realtime"}'
-          f'), logs in {cell.log_dir}')
+          f'), logs in {cell.log_dir}, recording to {bag}')
     monitor = CellMonitor(domain)
     try:
         monitor.wait_until_ready(timeout=180.0, cell=cell)
@@ -89,7 +92,7 @@ def main(argv=None) -> int:
         monitor.close()
         cell.stop()
         time.sleep(0.1)
-        print('cell stopped')
+        print(f'cell stopped; the metrics of the run: scripts/evaluate metrics {bag}')
 
 
 if __name__ == '__main__':

@@ -43,6 +43,9 @@ NODES = {
         ('storm_ros.perception.cloud_filter:PointCloudFilterSettings', '',
          'config/pointcloud_filter.yaml', 'pointcloud_filter'),
         CAMERA],
+    'bag_recorder': [
+        ('storm_ros.nodes.bag_recorder:BagRecorderSettings', '', 'config/bag_recorder.yaml',
+         'bag_recorder')],
 }
 
 

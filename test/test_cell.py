@@ -5,8 +5,6 @@ import math
 from conftest import load_test_data
 import numpy as np
 import pytest
-from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
-from rcl_interfaces.srv import SetParameters
 from ros_harness import fresh_domain_id
 from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor
@@ -61,6 +59,7 @@ def test_reaches_goals_around_the_obstacles(robot, cell):
             f'{goal["name"]}: {1e3 * position_error:.2f} mm, {quaternion_error:.3f} % after 8 s')
     assert contact_steps(monitor, 'obstacle') == 0
     assert contact_steps(monitor, 'self') == 0
+    assert int(simulator_values(monitor)['limit_violation_steps']) == 0
     assert monitor.min_clearance_since(0.0) > 0.0
     assert_commands_within_limits(robot, monitor)
     assert not running.dead()
@@ -90,17 +89,6 @@ def test_without_the_collision_cost_the_same_goal_collides(cell):
     assert contact_steps(monitor, 'obstacle') > 0
 
 
-def set_planner_parameter(monitor, name: str, value: float):
-    client = monitor.node.create_client(SetParameters, '/mppi_planner/set_parameters')
-    assert client.wait_for_service(timeout_sec=10.0)
-    request = SetParameters.Request(parameters=[Parameter(name=name, value=ParameterValue(
-        type=ParameterType.PARAMETER_DOUBLE, double_value=value))])
-    future = client.call_async(request)
-    monitor.wait_for(future.done, 20.0, 'set_parameters')
-    monitor.node.destroy_client(client)
-    return future.result().results[0]
-
-
 def planner_values(monitor) -> dict:
     return next(v for name, v in monitor.diagnostics.items()
                 if name.endswith('mppi_planner/controller'))
@@ -113,7 +101,7 @@ def test_parameter_change_takes_effect_and_bad_values_are_refused(cell):
     monitor.wait_for(lambda: monitor.sim_time() > 1.0, 120.0, 'one second of motion')
     version = int(planner_values(monitor).get('settings_version', 0))
     set_at = monitor.sim_time()
-    result = set_planner_parameter(monitor, 'pose_position_weight', 300.0)
+    result = monitor.set_parameters('mppi_planner', {'pose_position_weight': 300.0})[0]
     assert result.successful, result.reason
 
     def applied():
@@ -123,7 +111,7 @@ def test_parameter_change_takes_effect_and_bad_values_are_refused(cell):
     assert float(values['pose_position_weight']) == 300.0
     assert float(values['settings_applied_at']) - set_at <= 2 * PERIOD + 1e-6
 
-    refused = set_planner_parameter(monitor, 'pose_position_weight', -1.0)
+    refused = monitor.set_parameters('mppi_planner', {'pose_position_weight': -1.0})[0]
     assert not refused.successful and refused.reason
     monitor.wait_for(lambda: float(planner_values(monitor)['pose_position_weight']) == 300.0,
                      30.0, 'the diagnostics to show the kept weight')
@@ -158,7 +146,7 @@ def test_planner_crash_brakes_the_arm_and_a_restart_recovers(cell):
     killed_at = monitor.sim_time()
     monitor.wait_for(lambda: simulator_values(monitor)['watchdog_state'] == 'holding'
                      and monitor.sim_time() > killed_at + 0.5, 120.0, 'the arm to brake and hold')
-    assert int(simulator_values(monitor).get('limit_violation_steps', 0)) == 0
+    assert int(simulator_values(monitor)['limit_violation_steps']) == 0
     running.start('mppi_planner', Cell.time_parameters('mppi_planner', lockstep=True))
     monitor.wait_for(lambda: simulator_values(monitor)['watchdog_state'] == 'tracking',
                      240.0, 'the restarted planner to command again')

@@ -2,15 +2,15 @@
 
 import dataclasses
 
-from conftest import load_test_data
 import numpy as np
 import pytest
+from storm_ros.data import load_yaml
 from storm_ros.mpc.controller import MPPIController
 from storm_ros.mpc.harness import goal_errors, KinematicHarness
 from storm_ros.mpc.settings import MPPISettings
 from storm_ros.robot.transforms import quat_xyzw_to_matrix
 
-GOALS = load_test_data('reaching_goals.yaml')['goals']
+GOALS = load_yaml('config/reaching_goals.yaml')['goals']
 POSITION_TOLERANCE = 1e-3  # m
 QUATERNION_TOLERANCE = 0.1  # %, 100 (1 - |<q, q_goal>|)
 
@@ -83,8 +83,10 @@ def overshoot(trace, start, goal_position):
     return max(0.0, progress.max())
 
 
-@pytest.mark.xfail(strict=True, reason='measured 3.3 mm with the stop cost, 4.2 mm without '
-                   '(issue 3 stays open): the overshoot is the MPPI mean lagging, not speed')
+@pytest.mark.xfail(strict=True, reason='issue 3 stays open: 3.3 mm with the stop cost, 4.2 mm '
+                   'without. Near the goal the joints move far below the Eq 2 bound, so the stop '
+                   'cost is idle there; what limits overshoot is how hard the braking sequence '
+                   'brakes (see the stop-cost notes in README)')
 def test_stop_cost_prevents_overshoot(robot):
     results = {}
     for stop_weight in (MPPISettings.defaults().stop_weight, 0.0):

@@ -2,18 +2,18 @@
 
 import dataclasses
 
-from conftest import load_test_data
 import numpy as np
 import pytest
 from storm_ros.collision.analytic import AnalyticSelfCollision
 from storm_ros.collision.factory import make_self_collision
+from storm_ros.data import load_yaml
 from storm_ros.mpc.controller import MPPIController
 from storm_ros.mpc.costs.self_collision import SelfCollisionTerm
 from storm_ros.mpc.harness import KinematicHarness
 from storm_ros.mpc.settings import CollisionSettings, MPPISettings
 import torch
 
-TARGETS = load_test_data('self_collision_targets.yaml')['targets']
+TARGETS = load_yaml('config/self_collision_targets.yaml')['targets']
 DURATION = 4.0  # s of simulated time per target
 
 

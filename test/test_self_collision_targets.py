@@ -1,14 +1,14 @@
 """The self-colliding goal poses of the closed-loop check (paper Table 3) really are."""
 
-from conftest import load_test_data
 import numpy as np
 import pytest
 from storm_ros.collision.analytic import AnalyticSelfCollision
 from storm_ros.collision.targets import ik_solutions, POSITION_TOLERANCE, ROTATION_TOLERANCE
+from storm_ros.data import load_yaml
 from storm_ros.robot.transforms import quat_xyzw_to_matrix
 import torch
 
-TARGETS = load_test_data('self_collision_targets.yaml')
+TARGETS = load_yaml('config/self_collision_targets.yaml')
 MIN_DEPTH = 0.005  # m: every IK solution penetrates at least this much
 pytestmark = pytest.mark.usefixtures('one_thread')
 

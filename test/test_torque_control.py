@@ -111,6 +111,7 @@ def test_watchdog_brakes_within_limits_and_holds(robot):
     print(f'braking: peak |qdd|/limit {peak:.3f}, at rest {(rest - cut) * 1e-3:.3f} s after '
           f'the last command, hold {hold * 1e3:.3f} mrad')
     assert hold < 1e-3
+    assert cell.counters['limit_violation'] == 0
     states = [state for _, state, _ in cell.log]
     assert states == [TRACKING, BRAKING, HOLDING]
     assert 'timeout' in cell.log[1][2]
@@ -181,3 +182,12 @@ def test_command_integrates_acceleration_and_brake_stops_together():
     np.testing.assert_allclose(brake.desired(0.25)[2], [-4.0, 2.0])
     np.testing.assert_allclose(brake.desired(1.0)[:2], [[0.5, -0.25], [0.0, 0.0]], atol=1e-12)
     assert brake.stopped(0.5) and not brake.stopped(0.49)
+
+
+def test_steps_beyond_the_joint_limits_are_counted(robot):
+    cell = make_cell(robot)
+    run(cell, 0.1)
+    assert cell.counters['limit_violation'] == 0
+    cell.simulator.data.qvel[0] = 1.5 * robot.limits.velocity[0]
+    cell.step()
+    assert cell.counters['limit_violation'] == 1

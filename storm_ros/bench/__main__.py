@@ -11,6 +11,7 @@ BENCHMARKS = {
     'perception': 'point-cloud filter per 848x480 frame, by stage; joint-state filter update',
     'scene': 'scene distance grid: build time and sphere queries, nearest vs trilinear',
     'loop': 'the whole cell in realtime: planner rate, command latency, particles at 100 Hz',
+    'recorder': 'bag_recorder during the realtime demo: messages received, written, lost',
 }
 
 

@@ -13,8 +13,6 @@ import random
 import time
 
 import numpy as np
-from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
-from rcl_interfaces.srv import SetParameters
 from storm_ros.bench.timing import machine
 from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor
@@ -27,17 +25,6 @@ def add_arguments(parser) -> None:
     parser.add_argument('--window', type=float, default=4.0, help='s of sim time per count')
     parser.add_argument('--worker-threads', type=int, default=None,
                         help='torch threads of the planner worker (default: config/planner.yaml)')
-
-
-def set_particles(monitor: CellMonitor, count: int) -> bool:
-    client = monitor.node.create_client(SetParameters, '/mppi_planner/set_parameters')
-    client.wait_for_service(timeout_sec=30.0)
-    value = ParameterValue(type=ParameterType.PARAMETER_INTEGER, integer_value=count)
-    future = client.call_async(SetParameters.Request(
-        parameters=[Parameter(name='num_particles', value=value)]))
-    monitor.wait_for(future.done, 30.0, 'set_parameters')
-    monitor.node.destroy_client(client)
-    return future.result().results[0].successful
 
 
 def values_of(monitor: CellMonitor, suffix: str) -> dict:
@@ -60,7 +47,8 @@ def run(args) -> None:
     try:
         monitor.wait_until_ready(timeout=240.0, cell=cell)
         for index, count in enumerate(args.particles):
-            assert set_particles(monitor, count), f'num_particles {count} refused'
+            result = monitor.set_parameters('mppi_planner', {'num_particles': count})[0]
+            assert result.successful, f'num_particles {count} refused: {result.reason}'
             goal = goals[index % len(goals)]
             monitor.send_goal(goal['position'], goal['orientation'])
             start = monitor.sim_time() + 1.0

@@ -3,7 +3,7 @@ End-effector goals that can only be reached in self-collision (paper Table 3).
 
 ``solve_ik`` is a batched damped-least-squares IK on the package kinematics.
 ``python -m storm_ros.collision.targets`` regenerates
-test/data/self_collision_targets.yaml: it samples configurations whose hand,
+config/self_collision_targets.yaml: it samples configurations whose hand,
 fingers or wrist penetrate the base, shoulder or upper arm (links 0-4) by 2-8
 cm with the tool above the floor, takes their end-effector poses as candidate
 goals (those of configurations nearest the ready pose first, so that a local
@@ -27,7 +27,7 @@ POSITION_TOLERANCE = 1e-3  # m: an IK solution reaches the goal within this
 ROTATION_TOLERANCE = 1e-2  # rad
 TOOL_LINKS = ('panda_link7', 'panda_hand', 'panda_leftfinger', 'panda_rightfinger')
 BODY_LINKS = ('panda_link0', 'panda_link1', 'panda_link2', 'panda_link3', 'panda_link4')
-DEFAULT_OUTPUT = Path('test/data/self_collision_targets.yaml')
+DEFAULT_OUTPUT = Path('config/self_collision_targets.yaml')
 
 
 def solve_ik(kinematics: RobotKinematics, position, rotation, q0: torch.Tensor,

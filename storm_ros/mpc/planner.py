@@ -1,19 +1,26 @@
 """
-The planner the MPPI worker process runs: controller + collision terms + hold.
+The planner the MPPI worker process runs: controller + collision terms + hold + ball.
 
 ``Planner.step`` plans from a joint state; with no goal yet it holds the
 current end-effector pose. Collision terms come from CollisionSettings: the
-self-collision model (storm_ros.collision) and the scene distance grid.
+self-collision model (storm_ros.collision) and the scene distance grid. For
+the balance task the tray comes from ``balance_scene_file``; each step moves
+the latest ball estimate (base frame) on to the state's stamp at constant
+velocity and expresses it in the tray frame of the state, the start of the
+ball rollouts (storm_ros.mpc.costs.ball); an estimate older than
+``ball_timeout`` pauses the ball term.
 """
 
 import numpy as np
 from storm_ros.collision.factory import make_self_collision
 from storm_ros.collision.scene_grid import DistanceGrid, SceneCollisionCost
 from storm_ros.mpc.controller import MPPIController, Plan, RobotState
+from storm_ros.mpc.costs.ball import BallCost
 from storm_ros.mpc.costs.self_collision import SelfCollisionTerm
 from storm_ros.mpc.settings import CollisionSettings, MPPISettings
 from storm_ros.robot.model import RobotModel
 from storm_ros.robot.transforms import matrix_to_quat_xyzw
+from storm_ros.sim.scene import Scene
 import torch
 
 
@@ -36,6 +43,12 @@ class Planner:
                                         collision.scene_collision_interpolation)
         self._apply_collision(collision)
         self._pose = self.robot.kinematics(dtype=torch.float64)
+        tray = Scene.load(settings.balance_scene_file).tray
+        if tray is None and settings.task == 'balance':
+            raise ValueError(f'task balance: {settings.balance_scene_file} has no tray')
+        if tray is not None:
+            self.controller.costs.ball = BallCost(tray, kinematics.device, kinematics.dtype)
+        self.ball = None
 
     def _apply_collision(self, collision: CollisionSettings) -> None:
         self.collision = collision
@@ -52,6 +65,8 @@ class Planner:
                collision: CollisionSettings | None = None) -> None:
         """Apply new settings between steps (the optimiser keeps its state)."""
         if settings is not None:
+            if settings.task == 'balance' and self.controller.costs.ball is None:
+                raise ValueError(f'task balance: {settings.balance_scene_file} has no tray')
             self.controller.update_settings(settings)
         if collision is not None:
             self._apply_collision(collision)
@@ -63,15 +78,38 @@ class Planner:
                                          occupied))
         self._apply_collision(self.collision)
 
-    def ee_pose(self, q) -> tuple[np.ndarray, np.ndarray]:
-        """Return the end-effector position (3,) m and quaternion (x, y, z, w) at q."""
+    def ee_frame(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """Return the end-effector rotation (3, 3) and position (3,) m at q (base frame)."""
         result = self._pose(torch.as_tensor(np.asarray(q, float)[None]), jacobian=False,
                             spheres=False)
-        return result.ee_position[0].numpy(), matrix_to_quat_xyzw(result.ee_rotation[0].numpy())
+        return result.ee_rotation[0].numpy(), result.ee_position[0].numpy()
+
+    def ee_pose(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """Return the end-effector position (3,) m and quaternion (x, y, z, w) at q."""
+        rotation, position = self.ee_frame(q)
+        return position, matrix_to_quat_xyzw(rotation)
+
+    def set_ball(self, stamp: float, position, velocity) -> None:
+        """Use a ball estimate at ``stamp`` (s): position (3,) m, velocity (3,) m/s, base."""
+        self.ball = (float(stamp), np.asarray(position, float), np.asarray(velocity, float))
+
+    def _start_ball(self, stamp: float, q) -> None:
+        """Set the ball rollouts' start: the estimate at ``stamp`` in the tray frame at q."""
+        ball = self.controller.costs.ball
+        if self.ball is None or ball is None:
+            return
+        measured_at, position, velocity = self.ball
+        if abs(stamp - measured_at) > self.controller.settings.ball_timeout:
+            ball.clear()
+            return
+        rotation, origin = ball.tray.pose(*self.ee_frame(q))
+        position = position + velocity * (stamp - measured_at)
+        ball.set_state(rotation.T @ (position - origin), rotation.T @ velocity)
 
     def step(self, stamp: float, q, qd, qdd) -> Plan:
         """Plan from the joint state at ``stamp`` (s); hold the current pose if no goal."""
         if self.controller.goal_position is None:
             self.controller.set_goal(*self.ee_pose(q))
+        self._start_ball(stamp, q)
         return self.controller.step(RobotState(np.asarray(q), np.asarray(qd), np.asarray(qdd)),
                                     stamp)

@@ -80,6 +80,21 @@ class MPPISettings:
                                               'penalised', 0.0, 1.0)
     collision_weight: float = setting('alpha_c weight of the self and scene collision costs',
                                       0.0, 1e7)
+    # Task (reach: the pose goal only; balance: paper section 4.1).
+    task: str = setting('reach: the pose goal; balance: also keep the ball on the hand-held '
+                        'tray at its centre (the pose goal then holds the tray)',
+                        choices=('reach', 'balance'))
+    balance_scene_file: str = setting('scene file whose tray (held by the hand) the balance '
+                                      'task models (absolute, or relative to the package '
+                                      'share)', read_only=True)
+    ball_weight: float = setting('balance: weight of the predicted ball distance from the tray '
+                                 'centre (per m)', 0.0, 1e6)
+    tray_tilt_limit: float = setting('balance: tray tilt (angle of its normal from vertical) '
+                                     'beyond which the tilt cost applies (rad)', 0.001, 1.5)
+    tray_tilt_weight: float = setting('balance: weight of the tray tilt past tray_tilt_limit '
+                                      '(per rad)', 0.0, 1e7)
+    ball_timeout: float = setting('balance: a ball estimate older than this pauses the ball '
+                                  'cost (s)', 0.001, 10.0)
     device: str = setting('torch device of the rollouts: cpu, cuda, cuda:N', read_only=True)
 
     def check(self) -> None:

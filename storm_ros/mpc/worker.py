@@ -2,7 +2,7 @@
 Run the MPPI controller in its own process (paper section 2: multiprocessing).
 
 The planner node's callbacks never wait on the optimiser: ``PlannerWorker``
-(in the node's process) sends small messages over a pipe (state, goal,
+(in the node's process) sends small messages over a pipe (state, goal, ball estimate,
 settings, "new scene") and the child process answers "plan ready". The large
 arrays cross through one shared-memory block: the scene distance grid one way,
 the planned trajectory and rollouts the other. Nothing large is pickled per step.
@@ -19,7 +19,7 @@ import numpy as np
 from storm_ros.mpc.controller import Plan
 
 COST_TERMS = ('pose', 'stop', 'velocity', 'joint_limits', 'manipulability',
-              'self_collision', 'scene_collision')
+              'self_collision', 'scene_collision', 'tray_tilt', 'ball')
 BEST_ROLLOUTS = 5
 
 
@@ -119,6 +119,11 @@ class PlannerWorker:
     def set_goal(self, position, quaternion_xyzw) -> None:
         self._pipe.send(('goal', [float(v) for v in position],
                          [float(v) for v in quaternion_xyzw]))
+
+    def set_ball(self, stamp: float, position, velocity) -> None:
+        """Send the ball estimate at ``stamp`` (s): position (3,) m, velocity (3,) m/s, base."""
+        self._pipe.send(('ball', float(stamp), [float(v) for v in position],
+                         [float(v) for v in velocity]))
 
     def update_settings(self, settings=None, collision=None) -> int:
         """Send new settings, applied before the worker's next step; return their version."""
@@ -236,6 +241,9 @@ def _handle(planner, shared, message, settings_cls, collision_cls, version):
     kind = message[0]
     if kind == 'goal':
         planner.controller.set_goal(message[1], message[2])
+        return None
+    if kind == 'ball':
+        planner.set_ball(*message[1:])
         return None
     if kind == 'settings':
         _, version[0], settings, collision = message

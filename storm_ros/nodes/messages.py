@@ -22,6 +22,21 @@ def seconds_to_stamp(seconds: float) -> Time:
     return Time(sec=nanoseconds // 1_000_000_000, nanosec=nanoseconds % 1_000_000_000)
 
 
+def header_stamp(data: bytes) -> float:
+    """
+    Return the header stamp (s) of a serialized message that starts with std_msgs/Header.
+
+    Reads the CDR bytes directly (encapsulation, then int32 sec and uint32
+    nanosec), so a node can look at a high-rate stream's stamps without
+    deserialising every message. ValueError if the bytes are not such CDR.
+    """
+    if len(data) < 12 or data[0] != 0 or data[1] not in (0, 1):
+        raise ValueError('not a CDR-serialized message with a header')
+    order = 'little' if data[1] == 1 else 'big'
+    sec = int.from_bytes(data[4:8], order, signed=True)
+    return sec + int.from_bytes(data[8:12], order) * 1e-9
+
+
 def joint_state_arrays(msg: JointState, names: list[str]):
     """
     (q, qd, effort) arrays (n,) in ``names`` order; qd/effort None when not sent.

@@ -3,12 +3,19 @@
 
 Every filtered joint state whose stamp reaches the next control tick (a
 multiple of control_period on the ROS clock, so sim time works) is sent to the
-worker; its plan is published as /storm/command stamped with that state's
-stamp (the lockstep simulator waits for exactly that). Goals arrive on
+worker (the 1 kHz stream is subscribed raw and only these are deserialised);
+its plan is published as /storm/command stamped with that state's stamp (the
+lockstep simulator waits for exactly that). Goals arrive on
 /goal_pose (validated; a bad goal is refused and the last good one stays);
 until the first goal the arm holds its pose. Without a filtered state for
 stale_state_timeout the node stops commanding (the controller's watchdog
 brakes) and says so; it resumes by itself.
+
+Ball positions on /ball/position (geometry_msgs/PointStamped, base frame, the
+balance task's 30 Hz perception) feed a constant-velocity Kalman filter
+(storm_ros.estimation.ball_tracker); each estimate, position and velocity, goes
+to the worker. A NaN, an unknown frame or an old stamp is refused and the last
+good estimate stays; a jump past ball_gate restarts the track (a warning).
 """
 
 from collections import deque
@@ -19,12 +26,14 @@ import time
 
 from builtin_interfaces.msg import Duration
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Point, PoseStamped
+from geometry_msgs.msg import Point, PointStamped, PoseStamped
 import numpy as np
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import ColorRGBA
 from storm_ros.collision.scene_grid import DistanceGrid
+from storm_ros.estimation.ball_tracker import BallTracker
 from storm_ros.mpc.goal import validate_goal
 from storm_ros.mpc.settings import (
     CollisionSettings, MPPISettings, PLANNER_FILE, PLANNER_NODE)
@@ -32,8 +41,8 @@ from storm_ros.mpc.worker import PlannerWorker
 from storm_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC, FaultReporter
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import (
-    arrays_to_pose, cloud_to_xyz, joint_state_arrays, pose_to_arrays, seconds_to_stamp,
-    stamp_to_seconds)
+    arrays_to_pose, cloud_to_xyz, header_stamp, joint_state_arrays, pose_to_arrays,
+    seconds_to_stamp, stamp_to_seconds)
 from storm_ros.nodes.parameters import SettingsParameters
 from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
 from storm_ros.robot.model import RobotModel
@@ -60,6 +69,14 @@ class PlannerNodeSettings:
                                         0.01, 10.0)
     worker_threads: int = setting('torch threads of the worker process (0: torch default)',
                                   0, 64, read_only=True)
+    ball_measurement_noise: float = setting('ball tracker: standard deviation of the measured '
+                                            'ball position per axis (m)', 1e-5, 0.1,
+                                            read_only=True)
+    ball_acceleration_noise: float = setting('ball tracker: standard deviation of the white-'
+                                             'noise ball acceleration (m/s^2)', 1e-3, 100.0,
+                                             read_only=True)
+    ball_gate: float = setting('ball tracker: a measurement this far from the prediction '
+                               'restarts the track (m)', 1e-3, 10.0, read_only=True)
 
     @classmethod
     def defaults(cls) -> 'PlannerNodeSettings':
@@ -90,8 +107,11 @@ class MPPIPlannerNode(Node):
             torch.zeros(1, self.robot.dof, dtype=torch.float64),
             [self.options.current.shoulder_link])[1][0, 0].numpy()
 
+        options = self.options.current
+        self.ball_tracker = BallTracker(options.ball_measurement_noise,
+                                        options.ball_acceleration_noise, options.ball_gate)
         self.worker = PlannerWorker(self.mppi.current, self.collision.current,
-                                    threads=self.options.current.worker_threads)
+                                    threads=options.worker_threads)
         self.get_logger().info('starting the MPPI worker process')
         self.worker.start()
         self._lock = threading.Lock()
@@ -100,6 +120,7 @@ class MPPIPlannerNode(Node):
         self._last_state_stamp = None
         self._last_qdd = np.zeros(self.robot.dof)
         self._compute_times = deque(maxlen=200)
+        self._unreported_times = []
         self._plan_stamps = deque(maxlen=200)
         self._last_plan = None
         self._last_markers = -math.inf
@@ -114,9 +135,10 @@ class MPPIPlannerNode(Node):
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
                                                            RELIABLE)
         self.create_subscription(JointState, '/storm/joint_states_filtered', self._on_state,
-                                 SENSOR)
+                                 SENSOR, raw=True)
         self.create_subscription(PoseStamped, '/goal_pose', self._on_goal, RELIABLE)
         self.create_subscription(PointCloud2, '/storm/scene_points', self._on_scene, LATCHED)
+        self.create_subscription(PointStamped, '/ball/position', self._on_ball, SENSOR)
         self.create_timer(self.options.current.stale_state_timeout / 2, self._check_stale)
         self.create_timer(self.options.current.diagnostics_period, self._publish_diagnostics)
         self._receiver = threading.Thread(target=self._receive_plans, daemon=True)
@@ -148,18 +170,14 @@ class MPPIPlannerNode(Node):
         self.get_logger().info(f'new goal: position {np.round(position, 4).tolist()}, '
                                f'orientation {np.round(quaternion, 4).tolist()}')
 
-    def _on_state(self, msg: JointState) -> None:
+    def _on_state(self, data: bytes) -> None:
+        """Plan from the first state of each control tick: only that one is deserialised."""
         try:
-            q, qd, _ = joint_state_arrays(msg, self.names)
-            if qd is None:
-                raise ValueError('no velocities')
+            stamp = header_stamp(data)
         except ValueError as exc:
             self.reporter.fault('joint state', str(exc))
             return
-        stamp = stamp_to_seconds(msg.header.stamp)
         with self._lock:
-            self._last_state_stamp = stamp
-            self._last_q = q
             if stamp + 1e-6 < self._next_tick:
                 plan = self._last_plan
                 if plan is not None and abs(plan.time - stamp) < 1e-6 and not self._stale:
@@ -168,12 +186,44 @@ class MPPIPlannerNode(Node):
                     self.command_publisher.publish(self._command(plan,
                                                                  seconds_to_stamp(plan.time)))
                 return
+        try:
+            q, qd, _ = joint_state_arrays(deserialize_message(data, JointState), self.names)
+            if qd is None:
+                raise ValueError('no velocities')
+        except ValueError as exc:
+            self.reporter.fault('joint state', str(exc))
+            return
+        with self._lock:
+            self._last_state_stamp = stamp
+            self._last_q = q
             period = self.mppi.current.control_period
+            tick = self._next_tick
             self._next_tick = (math.floor(stamp / period + 1e-6) + 1) * period
             qdd = self._last_qdd
         if self.worker.request(stamp, q, qd, qdd) is None:
-            self.reporter.fault('overrun', 'planner still busy at a control tick: tick skipped',
+            with self._lock:  # the next state of this tick (or its re-send) tries again
+                self._next_tick = tick
+            self.reporter.fault('overrun', 'planner still busy at a control tick: tick delayed',
                                 rejected=False)
+
+    def _on_ball(self, msg: PointStamped) -> None:
+        frame = msg.header.frame_id
+        if frame not in ('', self.options.current.base_frame):
+            self.reporter.fault('ball frame', f'ball position in frame {frame!r} refused '
+                                f'(expected {self.options.current.base_frame!r})')
+            return
+        stamp = stamp_to_seconds(msg.header.stamp)
+        tracker = self.ball_tracker
+        try:
+            restarted = tracker.update(stamp, [msg.point.x, msg.point.y, msg.point.z])
+        except ValueError as exc:
+            self.reporter.fault('ball position', f'{exc}; keeping the last estimate')
+            return
+        self.reporter.count('ball positions')
+        if restarted:
+            self.reporter.fault('ball track', 'ball track (re)started at '
+                                f'{np.round(tracker.position, 3).tolist()}', rejected=False)
+        self.worker.set_ball(tracker.stamp, tracker.position, tracker.velocity)
 
     def _on_scene(self, msg: PointCloud2) -> None:
         try:
@@ -211,6 +261,7 @@ class MPPIPlannerNode(Node):
             self._last_qdd = plan.qdd
             self._last_plan = plan
             self._compute_times.append(plan.compute_time)
+            self._unreported_times.append(plan.compute_time)
             self._plan_stamps.append(plan.time)
             self._settings_applied_at.setdefault(plan.settings_version, plan.time)
             stale = self._stale
@@ -292,6 +343,7 @@ class MPPIPlannerNode(Node):
         with self._lock:
             plan, goal, stale = self._last_plan, self._goal, self._stale
             times = np.array(self._compute_times) * 1e3
+            unreported, self._unreported_times = self._unreported_times, []
             stamps = np.array(self._plan_stamps)
             applied = dict(self._settings_applied_at)
             q = getattr(self, '_last_q', None)
@@ -305,6 +357,7 @@ class MPPIPlannerNode(Node):
         if len(times):
             values['latency_median_ms'] = f'{np.median(times):.2f}'
             values['latency_p95_ms'] = f'{np.percentile(times, 95):.2f}'
+        values['latencies_ms'] = ' '.join(f'{1e3 * t:.2f}' for t in unreported)
         if len(stamps) > 1 and stamps[-1] > stamps[0]:
             values['rate_hz'] = f'{(len(stamps) - 1) / (stamps[-1] - stamps[0]):.1f}'
         if plan is not None:
@@ -312,6 +365,10 @@ class MPPIPlannerNode(Node):
             values['settings_version'] = str(plan.settings_version)
             values['settings_applied_at'] = f'{applied.get(plan.settings_version, 0.0):.3f}'
         values['pose_position_weight'] = str(self.mppi.current.pose_position_weight)
+        tracker = self.ball_tracker
+        if tracker.stamp is not None:
+            values['ball_position_m'] = ' '.join(f'{v:.4f}' for v in tracker.position)
+            values['ball_velocity_m_s'] = ' '.join(f'{v:.4f}' for v in tracker.velocity)
         if goal is not None and q is not None:
             position, quaternion = self._ee_pose(q)
             values['position_error_m'] = f'{np.linalg.norm(position - goal[0]):.5f}'

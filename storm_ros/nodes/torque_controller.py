@@ -7,6 +7,11 @@ step /joint_states (measured q, qd with noise, effort = applied torque) and
 /clock, the depth camera on /camera/depth/points (organised PointCloud2 in the
 camera optical frame, NaN where no return), and /diagnostics. Service
 ~/reset (std_srvs/Trigger) puts the arm back at ``sim.initial_configuration``.
+With a ball in the scene (balancing task) it also publishes, at ``ball_rate``
+of sim time, /ball/position (geometry_msgs/PointStamped in the base frame, with
+``sim.ball_position_noise``: the paper's blob tracker) and /ball/ground_truth
+(the true centre in the tray frame ``tray``, for evaluations), and ~/reset puts
+the ball at a new random offset on the tray.
 
 The node owns time: every stamp it writes is simulation time. Its own ROS
 clock is never read, so ``use_sim_time`` stays false (set true, the node
@@ -35,6 +40,7 @@ import threading
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import Point, PointStamped
 import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
@@ -55,7 +61,8 @@ from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
 from storm_ros.robot.model import RobotModel
 from storm_ros.settings import setting
 from storm_ros.sim.camera import DepthFrame, DepthNoiseSettings
-from storm_ros.sim.cell import file_settings, NODE_NAME, SimulatedCell
+from storm_ros.sim.cell import file_settings, NODE_NAME, SimulatedCell, STEP_COUNTERS
+from storm_ros.sim.model import TRAY_BODY
 from storm_ros.sim.pacing import Periodic, RateMeter, RealtimePacer
 from storm_ros.sim.scene import Scene
 from storm_ros.sim.simulator import parse_configuration, SimulatorSettings
@@ -90,6 +97,8 @@ class TorqueControllerSettings:
                                  0.1, 100.0)
     diagnostics_period: float = setting('period of /diagnostics (s of steady wall time)',
                                         0.01, 10.0, read_only=True)
+    ball_rate: float = setting('ball positions per second of simulation time (Hz; scenes '
+                               'with a ball)', 0.1, 1000.0)
 
 
 def trajectory_command(msg: JointTrajectory, names: list[str]) -> JointCommand:
@@ -146,6 +155,12 @@ class TorqueControllerNode(Node):
         camera_mode = self.settings.camera_mode
         self._cloud_pub = None if camera_mode == 'disabled' else self.create_publisher(
             PointCloud2, '/camera/depth/points', LATCHED if camera_mode == 'latched' else SENSOR)
+        self._has_ball = self.cell.simulator.scene.ball is not None
+        if self._has_ball:
+            self._ball_pub = self.create_publisher(PointStamped, '/ball/position', SENSOR)
+            self._ball_truth_pub = self.create_publisher(PointStamped, '/ball/ground_truth',
+                                                         RELIABLE)
+            self._ball_due = Periodic()
         self.create_subscription(JointTrajectory, '/storm/command', self._on_command, RELIABLE)
         self.create_service(Trigger, '~/reset', self._on_reset)
         self._meter = RateMeter()
@@ -321,6 +336,8 @@ class TorqueControllerNode(Node):
         cell = self.cell
         cell.step()
         self._physics_steps += 1
+        if self._has_ball and self._ball_due.due(cell.time, 1.0 / self.settings.ball_rate):
+            self._publish_ball()  # before the state: the planner's tick then sees it
         self._publish_state()
         if self.settings.camera_mode == 'stream' and self._camera_due.due(
                 cell.time, 1.0 / self.settings.camera_rate):
@@ -340,6 +357,18 @@ class TorqueControllerNode(Node):
         self._state_pub.publish(self._joint_state)
         self._clock_pub.publish(self._clock_msg)
         self._last_publish = time.monotonic()
+
+    def _publish_ball(self) -> None:
+        """Publish the measured ball (base frame) and the true one (tray frame)."""
+        sim = self.cell.simulator
+        stamp = seconds_to_stamp(self.cell.time)
+        for publisher, frame, point in (
+                (self._ball_pub, self.robot.base_link, sim.measure_ball()),
+                (self._ball_truth_pub, TRAY_BODY, sim.ball_in_tray())):
+            msg = PointStamped(point=Point(x=float(point[0]), y=float(point[1]),
+                                           z=float(point[2])))
+            msg.header.stamp, msg.header.frame_id = stamp, frame
+            publisher.publish(msg)
 
     def _render(self) -> DepthFrame:
         start = time.perf_counter()
@@ -367,6 +396,12 @@ class TorqueControllerNode(Node):
         return {'command_latency_median_ms': f'{np.median(latency):.2f}',
                 'command_latency_p95_ms': f'{np.percentile(latency, 95):.2f}'}
 
+    def _ball_values(self) -> dict:
+        if not self._has_ball:
+            return {}
+        return {'ball_on_tray': str(self.cell.simulator.ball_on_tray()).lower(),
+                'ball_off_tray_steps': self.cell.ball_off_tray_steps}
+
     def _publish_diagnostics(self) -> None:
         cell = self.cell
         rate, factor = self._meter.read(self._physics_steps, cell.time)
@@ -379,8 +414,9 @@ class TorqueControllerNode(Node):
             'lockstep_timeouts': self._lockstep_timeouts,
             'realtime_dropped_s': f'{self._pacer.dropped:.3f}',
             'camera_render_ms': f'{self._camera_ms:.2f}',
+            **self._ball_values(),
             **self._latency_values(),
-            **{f'{key}_steps' if 'contact' in key else f'commands_{key}': value
+            **{f'{key}_steps' if key in STEP_COUNTERS else f'commands_{key}': value
                for key, value in sorted(cell.counters.items())}}
         fault = contacts.total > 0 or (controller.state != TRACKING and not (
             controller.state == HOLDING and controller.cause == 'reset'))

@@ -12,6 +12,7 @@ every state the planner sees after it is stamped after the reset.
 from collections import Counter
 import math
 
+import numpy as np
 from storm_ros.camera import CameraSettings, load_camera_settings
 from storm_ros.control.controller import (
     ACCEPTED, ControllerSettings, REJECTED, STALE, TIME_TOLERANCE, TorqueController)
@@ -24,6 +25,8 @@ from storm_ros.sim.simulator import (
     ContactCounts, parse_configuration, Simulator, SimulatorSettings)
 
 PARAMETER_FILE = 'config/torque_controller.yaml'
+STEP_COUNTERS = ('obstacle_contact', 'self_contact', 'limit_violation')
+"""Counters of physics steps (the rest count commands)."""
 NODE_NAME = 'torque_controller'
 
 
@@ -32,8 +35,10 @@ class SimulatedCell:
     Simulator + TorqueController + DepthCamera stepped together at 1 ms.
 
     ``counters`` counts since start-up the commands by outcome ('accepted',
-    'stale', 'rejected') and the physics steps with robot contacts
-    ('obstacle_contact', 'self_contact').
+    'stale', 'rejected'), the physics steps with robot contacts
+    ('obstacle_contact', 'self_contact') and those with a joint outside its
+    position or velocity limits ('limit_violation'); ``ball_off_tray_steps`` the steps
+    with the ball (if the scene has one) off the tray since the last reset.
     """
 
     def __init__(self, robot: RobotModel, scene: Scene, simulator_settings: SimulatorSettings,
@@ -52,8 +57,9 @@ class SimulatedCell:
             raise ValueError(f'control_period {control_period} s is not a whole number of '
                              f'{self.simulator.timestep} s physics steps')
         self.counters = Counter(dict.fromkeys(
-            (ACCEPTED, STALE, REJECTED, 'obstacle_contact', 'self_contact'), 0))
+            (ACCEPTED, STALE, REJECTED, *STEP_COUNTERS), 0))
         self.contacts = ContactCounts(0, 0)
+        self._has_ball = scene.ball is not None
         self.reset()
 
     @classmethod
@@ -123,16 +129,23 @@ class SimulatedCell:
         self.controller.reset(self.time, q, self.simulator.bias())
         self.simulator.torque = self.controller.torque.copy()
         self.contacts = self.simulator.contacts()
+        self.ball_off_tray_steps = 0
 
     def step(self) -> None:
         """Apply the torque law to the current state and advance the physics by one step."""
         sim = self.simulator
-        tau = self.controller.compute(self.time, sim.data.qpos, sim.data.qvel,
+        tau = self.controller.compute(self.time, sim.arm_position, sim.arm_velocity,
                                       sim.mass_matrix(), sim.bias())
         sim.step(tau)
         self.contacts = sim.contacts()
         self.counters['obstacle_contact'] += self.contacts.obstacle > 0
         self.counters['self_contact'] += self.contacts.self_collision > 0
+        limits = self.robot.limits
+        self.counters['limit_violation'] += not (
+            limits.within_position(sim.arm_position)
+            and np.all(np.abs(sim.arm_velocity) <= limits.velocity))
+        if self._has_ball:
+            self.ball_off_tray_steps += not sim.ball_on_tray()
 
     def render(self) -> DepthFrame:
         """Render the depth camera at the current state."""

@@ -19,6 +19,15 @@ construction and are excluded:
 
 Every other pair that touches (e.g. link5 / hand, 8 %, only for joint 6 below
 0.75 rad: the hand folded onto the forearm) is a real self-collision and is kept.
+
+A scene with a tray and a ball (balancing task) adds a ``tray`` body fixed to
+panda_hand_tcp at the tray frame (its box below the frame's z = 0 surface) and
+a free ``ball`` body after the arm, so the arm's joints stay the first n of
+qpos and qvel; the ball is a hollow shell (inertia 2/3 m r^2, a table-tennis
+ball: rolling, it accelerates at 3/5 of the frictionless model's rate). Both
+geoms go to TASK_GEOM_GROUP, which the depth camera does not see. Contact
+bits: the tray touches only the ball; the ball touches the tray, the robot and
+the table (it lands there when it falls off).
 """
 
 import mujoco
@@ -28,10 +37,16 @@ from storm_ros.robot.transforms import quat_xyzw_to_wxyz
 from storm_ros.sim.scene import Primitive, Scene
 
 PHYSICS_TIMESTEP = 0.001
-ROBOT_GEOM_GROUP, SCENE_GEOM_GROUP = 0, 2
-"""MuJoCo geom groups: the URDF's collision geoms stay in group 0, scene objects go to 2."""
+ROBOT_GEOM_GROUP, SCENE_GEOM_GROUP, TASK_GEOM_GROUP = 0, 2, 3
+"""MuJoCo geom groups: the URDF's collision geoms stay in group 0, scene objects go to 2,
+the tray and the ball to 3."""
+TRAY_BODY, BALL_BODY = 'tray', 'ball'
+TRAY_LINK = 'panda_hand_tcp'
+"""The body that holds the tray (the end-effector frame of config/robot.yaml)."""
+_TASK_CONTACT_BIT = 2
 SELF_CONTACT_EXCLUDES = (('panda_link0', 'panda_link1'), ('panda_link5', 'panda_link7'))
-SCENE_RGBA = {'table': (0.6, 0.5, 0.4, 1.0), 'obstacle': (0.2, 0.5, 0.8, 1.0)}
+SCENE_RGBA = {'table': (0.6, 0.5, 0.4, 1.0), 'obstacle': (0.2, 0.5, 0.8, 1.0),
+              'tray': (0.8, 0.8, 0.8, 1.0), 'ball': (0.9, 0.3, 0.1, 1.0)}
 
 _GEOM_TYPES = {'box': mujoco.mjtGeom.mjGEOM_BOX, 'sphere': mujoco.mjtGeom.mjGEOM_SPHERE,
                'cylinder': mujoco.mjtGeom.mjGEOM_CYLINDER, 'plane': mujoco.mjtGeom.mjGEOM_PLANE}
@@ -69,8 +84,29 @@ def build_model(robot: RobotModel, scene: Scene, rotor_inertia) -> mujoco.MjMode
         spec.worldbody.add_geom(name=item.name, type=_GEOM_TYPES[item.shape],
                                 size=mujoco_size(item), pos=item.position, group=SCENE_GEOM_GROUP,
                                 quat=quat_xyzw_to_wxyz(item.orientation), rgba=SCENE_RGBA[kind])
+    if scene.tray is not None:
+        _add_tray_and_ball(spec, scene)
     model = spec.compile()
     names = [model.joint(i).name for i in range(model.njnt)]
-    if names != robot.joint_names or model.nq != robot.dof:
+    extra = [BALL_BODY] if scene.ball is not None else []
+    if names != robot.joint_names + extra or model.nu != robot.dof:
         raise ValueError(f'MuJoCo joints {names} do not match the robot model')
     return model
+
+
+def _add_tray_and_ball(spec: mujoco.MjSpec, scene: Scene) -> None:
+    tray, ball = scene.tray, scene.ball
+    body = spec.body(TRAY_LINK).add_body(name=TRAY_BODY, pos=tray.position,
+                                         quat=quat_xyzw_to_wxyz(tray.orientation))
+    body.add_geom(name=TRAY_BODY, type=mujoco.mjtGeom.mjGEOM_BOX,
+                  size=[*tray.half_extent, tray.size[2] / 2], pos=[0.0, 0.0, -tray.size[2] / 2],
+                  mass=tray.mass, group=TASK_GEOM_GROUP, contype=_TASK_CONTACT_BIT,
+                  conaffinity=_TASK_CONTACT_BIT, rgba=SCENE_RGBA['tray'])
+    if ball is None:
+        return
+    body = spec.worldbody.add_body(name=BALL_BODY, pos=[0.0, 0.0, -1.0])
+    body.add_freejoint(name=BALL_BODY)
+    body.add_geom(name=BALL_BODY, type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[ball.radius, 0, 0],
+                  mass=ball.mass, typeinertia=mujoco.mjtGeomInertia.mjINERTIA_SHELL,
+                  group=TASK_GEOM_GROUP, contype=_TASK_CONTACT_BIT,
+                  conaffinity=_TASK_CONTACT_BIT | 1, rgba=SCENE_RGBA['ball'])

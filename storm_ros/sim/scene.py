@@ -1,8 +1,10 @@
 """
-The simulated cell's static geometry: a table plus obstacle primitives (numpy only).
+The simulated cell's geometry: a table, obstacle primitives, optionally a tray and a ball.
 
-Read from a scene file (default config/scene.yaml, format described there).
-Everything is in the base frame panda_link0, metres, quaternions (x, y, z, w).
+Read from a scene file (default config/scene.yaml, format described there;
+config/scene_balance.yaml adds the tray held by the hand and the ball of the
+balancing task). Everything is in the base frame panda_link0, metres,
+quaternions (x, y, z, w), except the tray, which is fixed to the end effector.
 ``Scene.signed_distance`` gives ground truth for tests and evaluations.
 """
 
@@ -60,11 +62,68 @@ class Primitive:
 
 
 @dataclass(frozen=True)
+class Tray:
+    """
+    A flat tray rigidly held by the hand (balancing task).
+
+    Tray frame: origin at the centre of the top surface, z along its normal
+    (up when the tray is level), x and y in the surface. position (3,) m and
+    orientation (4,) quaternion (x, y, z, w) place the tray frame in the end
+    effector frame panda_hand_tcp; size (3,) m: full extents x, y and thickness;
+    mass (kg).
+    """
+
+    position: np.ndarray
+    orientation: np.ndarray
+    size: np.ndarray
+    mass: float
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """Return the (3, 3) rotation of the tray frame in the end-effector frame."""
+        return quat_xyzw_to_matrix(self.orientation)
+
+    @property
+    def half_extent(self) -> np.ndarray:
+        """Return the half extents (2,) m of the surface along tray x and y."""
+        return self.size[:2] / 2
+
+    def pose(self, ee_rotation, ee_position) -> tuple[np.ndarray, np.ndarray]:
+        """Return the tray frame (rotation (3, 3), origin (3,) m) for an end-effector pose."""
+        ee_rotation = np.asarray(ee_rotation, float)
+        return (ee_rotation @ self.rotation,
+                np.asarray(ee_position, float) + ee_rotation @ self.position)
+
+    def on_surface(self, points) -> np.ndarray:
+        """Whether points (..., 3) in the tray frame lie over the surface (|x|, |y| inside)."""
+        points = np.asarray(points, float)
+        return np.all(np.abs(points[..., :2]) <= self.half_extent, axis=-1) & (
+            points[..., 2] >= 0.0)
+
+
+@dataclass(frozen=True)
+class Ball:
+    """
+    The ball rolling on the tray: radius (m), mass (kg), initial_offset (2,) m.
+
+    Each episode starts with the ball at rest on the tray, its centre at a
+    distance from the tray centre drawn uniformly from initial_offset
+    [min, max], in a uniformly random direction.
+    """
+
+    radius: float
+    mass: float
+    initial_offset: np.ndarray
+
+
+@dataclass(frozen=True)
 class Scene:
-    """The table and the obstacles of the cell."""
+    """The table and the obstacles of the cell; tray and ball for the balancing task."""
 
     table: Primitive
     obstacles: tuple[Primitive, ...]
+    tray: Tray | None = None
+    ball: Ball | None = None
 
     @property
     def objects(self) -> tuple[Primitive, ...]:
@@ -81,16 +140,56 @@ class Scene:
         path = Path(path or SCENE_FILE)
         path = path if path.is_absolute() else data_path(str(path))
         try:
-            with open(path) as stream:
-                content = yaml.safe_load(stream)
+            content = _read_scene_file(path)
             table = _primitive(content['table'])
             obstacles = tuple(_primitive(item) for item in content.get('obstacles') or ())
+            tray = _tray(content['tray']) if 'tray' in content else None
+            ball = _ball(content['ball'], tray) if 'ball' in content else None
         except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError) as exc:
             raise ValueError(f'scene file {path}: {exc}') from exc
         names = [item.name for item in (table, *obstacles)]
         if len(set(names)) != len(names):
             raise ValueError(f'scene file {path}: object names must be unique, got {names}')
-        return cls(table, obstacles)
+        return cls(table, obstacles, tray, ball)
+
+
+def _read_scene_file(path: Path) -> dict:
+    """Read a scene file; ``base: <scene file>`` takes that file's sections as defaults."""
+    with open(path) as stream:
+        content = yaml.safe_load(stream)
+    if 'base' not in content:
+        return content
+    base = Path(content.pop('base'))
+    base = base if base.is_absolute() else data_path(str(base))
+    if base.resolve() == path.resolve():
+        raise ValueError('a scene file cannot be its own base')
+    return {**_read_scene_file(base), **content}
+
+
+def _tray(entry: dict) -> Tray:
+    position = np.array(entry['position'], float)
+    orientation = np.array(entry['orientation'], float)
+    size = np.array(entry['size'], float)
+    mass = float(entry['mass'])
+    values = np.concatenate([position, orientation, size])
+    if (position.shape != (3,) or orientation.shape != (4,) or size.shape != (3,)
+            or not np.all(np.isfinite(values)) or not np.all(size > 0)
+            or not np.linalg.norm(orientation) or not mass > 0):
+        raise ValueError('tray: needs position (3), a non-zero quaternion (x, y, z, w), '
+                         '3 positive sizes and a mass > 0')
+    return Tray(position, orientation / np.linalg.norm(orientation), size, mass)
+
+
+def _ball(entry: dict, tray: Tray | None) -> Ball:
+    if tray is None:
+        raise ValueError('ball: a ball needs a tray')
+    radius, mass = float(entry['radius']), float(entry['mass'])
+    offset = np.array(entry['initial_offset'], float)
+    if not (radius > 0 and mass > 0) or offset.shape != (2,) or not (
+            0 <= offset[0] <= offset[1] < tray.half_extent.min()):
+        raise ValueError('ball: needs radius > 0, mass > 0 and initial_offset [min, max] '
+                         'with 0 <= min <= max < half the tray')
+    return Ball(radius, mass, offset)
 
 
 def _primitive(entry: dict) -> Primitive:

@@ -6,6 +6,13 @@ physics step. Between steps the model holds the dynamics of the current state
 (MuJoCo mj_step1 done), so ``mass_matrix()`` and ``bias()`` are those of
 ``position``/``velocity``, as a torque law at that instant needs them.
 Time is counted in whole steps, so stamps are exact multiples of 1 ms.
+
+With a tray and a ball in the scene (balancing task) the ball is one more
+free body: the arm keeps the first n entries of qpos/qvel, every reset puts the
+ball at rest at a random offset on the tray (Ball.initial_offset), and
+``measure_ball`` stands in for the paper's blob tracker (true centre plus
+Gaussian noise, base frame). Contacts of the tray and the ball are not robot
+contacts.
 """
 
 from dataclasses import dataclass
@@ -14,7 +21,8 @@ import mujoco
 import numpy as np
 from storm_ros.robot.model import RobotModel
 from storm_ros.settings import setting
-from storm_ros.sim.model import build_model, PHYSICS_TIMESTEP
+from storm_ros.sim.model import (
+    BALL_BODY, build_model, PHYSICS_TIMESTEP, TASK_GEOM_GROUP, TRAY_BODY)
 from storm_ros.sim.scene import Scene
 
 
@@ -35,6 +43,8 @@ class SimulatorSettings:
                                     0.0, 1.0)
     noise_seed: int = setting('seed of the measurement and camera noise', 0, 2**31 - 1,
                               read_only=True)
+    ball_position_noise: float = setting('standard deviation of the measured ball position '
+                                         'per axis (m; scenes with a ball)', 0.0, 0.1)
 
 
 def parse_configuration(text: str, robot: RobotModel) -> np.ndarray:
@@ -83,8 +93,15 @@ class Simulator:
         self.model = build_model(robot, scene, settings.rotor_inertia)
         self.data = mujoco.MjData(self.model)
         self.rng = np.random.default_rng(settings.noise_seed)
-        self._robot_geom = self.model.geom_bodyid > 0
-        self._mass = np.zeros((robot.dof, robot.dof))
+        self._task_geom = self.model.geom_group == TASK_GEOM_GROUP
+        self._robot_geom = (self.model.geom_bodyid > 0) & ~self._task_geom
+        self._mass = np.zeros((self.model.nv, self.model.nv))
+        self._arm = slice(0, robot.dof)
+        if scene.tray is not None:
+            self._tray_body = self.model.body(TRAY_BODY).id
+        if scene.ball is not None:
+            self._ball_body = self.model.body(BALL_BODY).id
+            self._ball_qpos = self.model.jnt_qposadr[self.model.joint(BALL_BODY).id]
         self.steps = 0
         self.torque = np.zeros(robot.dof)
         self.reset(parse_configuration(settings.initial_configuration, robot))
@@ -97,24 +114,41 @@ class Simulator:
     @property
     def position(self) -> np.ndarray:
         """Return the true joint positions (n,) rad (a copy)."""
-        return self.data.qpos.copy()
+        return self.data.qpos[self._arm].copy()
 
     @property
     def velocity(self) -> np.ndarray:
         """Return the true joint velocities (n,) rad/s (a copy)."""
-        return self.data.qvel.copy()
+        return self.data.qvel[self._arm].copy()
+
+    @property
+    def arm_position(self) -> np.ndarray:
+        """Return the true joint positions (n,) rad (a view into MuJoCo's state)."""
+        return self.data.qpos[self._arm]
+
+    @property
+    def arm_velocity(self) -> np.ndarray:
+        """Return the true joint velocities (n,) rad/s (a view into MuJoCo's state)."""
+        return self.data.qvel[self._arm]
 
     def configure(self, settings: SimulatorSettings) -> None:
         """Apply changed run-time settings (noise, initial configuration)."""
         self.settings = settings
 
     def reset(self, q, steps: int | None = None) -> None:
-        """Put the arm at rest at q (n,) rad; optionally set the step counter (time)."""
+        """
+        Put the arm at rest at q (n,) rad; optionally set the step counter (time).
+
+        A ball is put at rest on the tray at a random offset (Ball.initial_offset).
+        """
         q = np.asarray(q, float)
         if q.shape != (self.robot.dof,) or not self.robot.limits.within_position(q):
             raise ValueError(f'reset configuration {q} is not {self.robot.dof} in-limit values')
         mujoco.mj_resetData(self.model, self.data)
-        self.data.qpos[:] = q
+        self.data.qpos[self._arm] = q
+        if self.scene.ball is not None:
+            mujoco.mj_kinematics(self.model, self.data)
+            self._place_ball()
         self.torque = np.zeros(self.robot.dof)
         if steps is not None:
             self.steps = steps
@@ -123,11 +157,11 @@ class Simulator:
     def mass_matrix(self) -> np.ndarray:
         """Return the joint-space inertia M(q) (n, n) kg m^2 of the current state, rotors incl."""
         mujoco.mj_fullM(self.model, self.data, self._mass)
-        return self._mass
+        return self._mass[self._arm, self._arm]
 
     def bias(self) -> np.ndarray:
         """Return C(q, qd) qd + g(q) (n,) Nm of the current state (MuJoCo qfrc_bias)."""
-        return self.data.qfrc_bias
+        return self.data.qfrc_bias[self._arm]
 
     def step(self, tau) -> None:
         """Apply joint torques tau (n,) Nm for one step and advance the time."""
@@ -140,14 +174,49 @@ class Simulator:
     def measure(self) -> tuple[np.ndarray, np.ndarray]:
         """Return measured joint positions (n,) rad and velocities (n,) rad/s, with noise."""
         noise = self.rng.standard_normal((2, self.robot.dof))
-        return (self.data.qpos + self.settings.position_noise * noise[0],
-                self.data.qvel + self.settings.velocity_noise * noise[1])
+        return (self.data.qpos[self._arm] + self.settings.position_noise * noise[0],
+                self.data.qvel[self._arm] + self.settings.velocity_noise * noise[1])
+
+    def _place_ball(self) -> None:
+        """Put the ball at rest on the tray, at a random offset from its centre."""
+        ball = self.scene.ball
+        distance = self.rng.uniform(*ball.initial_offset)
+        angle = self.rng.uniform(0.0, 2 * np.pi)
+        rotation, origin = self.tray_pose()
+        local = np.array([distance * np.cos(angle), distance * np.sin(angle), ball.radius])
+        address = self._ball_qpos
+        self.data.qpos[address:address + 3] = origin + rotation @ local
+        self.data.qpos[address + 3:address + 7] = [1.0, 0.0, 0.0, 0.0]
+
+    def tray_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Return the tray frame: rotation (3, 3) and origin (3,) m in panda_link0."""
+        body = self._tray_body
+        return self.data.xmat[body].reshape(3, 3).copy(), self.data.xpos[body].copy()
+
+    def ball_position(self) -> np.ndarray:
+        """Return the true ball centre (3,) m in panda_link0."""
+        return self.data.xpos[self._ball_body].copy()
+
+    def ball_in_tray(self) -> np.ndarray:
+        """Return the true ball centre (3,) m in the tray frame (z = radius when on it)."""
+        rotation, origin = self.tray_pose()
+        return rotation.T @ (self.ball_position() - origin)
+
+    def ball_on_tray(self) -> bool:
+        """Whether the ball centre is over the tray surface (not past an edge, not below)."""
+        return bool(self.scene.tray.on_surface(self.ball_in_tray()))
+
+    def measure_ball(self) -> np.ndarray:
+        """Return the measured ball centre (3,) m in panda_link0, with noise."""
+        noise = self.settings.ball_position_noise * self.rng.standard_normal(3)
+        return self.ball_position() + noise
 
     def contacts(self) -> ContactCounts:
         """Count the active contacts of the current state by kind."""
         count = self.data.ncon
         if count == 0:
             return ContactCounts(0, 0)
-        robot = self._robot_geom[self.data.contact.geom[:count]]
+        pairs = self.data.contact.geom[:count]
+        robot = self._robot_geom[pairs[~self._task_geom[pairs].any(axis=1)]]
         both = int(np.count_nonzero(robot.all(axis=1)))
         return ContactCounts(int(np.count_nonzero(robot.any(axis=1))) - both, both)

@@ -3,13 +3,17 @@ The running cost of paper Eq 7, batched over rollouts x steps.
 
     c = alpha_p c_pose + alpha_s c_stop + alpha_j c_joint + alpha_m c_manip
         + alpha_c (c_self + c_scene) + alpha_v c_velocity
+        [+ alpha_b c_ball + alpha_t c_tilt]            (task balance, paper section 4.1)
 
 (alpha_p is split into the pose cost's position and orientation weights.) The
-collision terms are pluggable: any callable ``term(rollout) -> (K, H)``.
+collision terms are pluggable: any callable ``term(rollout) -> (K, H)``. The
+balance terms need ``ball`` (a BallCost, storm_ros.mpc.costs.ball): the tilt
+term applies whenever the task is balance, the ball term once a ball state is set.
 """
 
 from typing import Callable
 
+from storm_ros.mpc.costs.ball import BallCost
 from storm_ros.mpc.costs.joint_limits import joint_limit_cost, soft_bounds
 from storm_ros.mpc.costs.manipulability import manipulability_cost
 from storm_ros.mpc.costs.pose import PoseCost
@@ -38,6 +42,7 @@ class CostStack:
         self._acceleration = tensor(model.limits.acceleration)
         self.self_collision = self_collision
         self.scene_collision = scene_collision
+        self.ball: BallCost | None = None
 
     def needs_spheres(self, settings: MPPISettings) -> bool:
         """Whether a collision term will ask for sphere centres."""
@@ -73,5 +78,10 @@ class CostStack:
                                ('scene_collision', self.scene_collision)):
                 if term is not None:
                     terms[name] = s.collision_weight * term(rollout)
+        if s.task == 'balance' and self.ball is not None:
+            terms['tray_tilt'] = s.tray_tilt_weight * self.ball.tilt_excess(
+                kin.ee_pose12, s.tray_tilt_limit).view(k, h)
+            if self.ball.active:
+                terms['ball'] = s.ball_weight * self.ball.distance(kin.ee_pose12, rollout.dt)
         total = sum(terms.values())
         return total, terms

@@ -1,0 +1,18 @@
+# bag_recorder: raw subscriptions -> rosbag2 bag (storm_ros.nodes.bag_recorder).
+bag_recorder:
+  ros__parameters:
+    topics:
+      - /joint_states
+      - /storm/joint_states_filtered
+      - /storm/command
+      - /goal_pose
+      - /storm/ee_pose
+      - /diagnostics
+      - /storm/scene_points
+    # Bag folder; empty: bags/storm_<local date and time> under the working directory.
+    output: ''
+    storage: mcap
+    # How often topics not yet recorded are looked for in the graph (s, steady time).
+    discovery_period: 0.5
+    # Subscription queue depth: messages kept while the callback falls behind.
+    queue_depth: 1000

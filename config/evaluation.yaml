@@ -1,0 +1,87 @@
+# The paper's reaching experiments in the simulated cell (scripts/evaluate reaching).
+# Every trial starts at the ready pose (torque_controller ~/reset), sends one goal
+# and lasts trial_duration s of sim time; its metrics are storm_ros.bag.metrics'.
+trial_duration: 6.0
+# Topics the evaluation records (the scene cloud is left out: it would make the
+# bag 3x larger and the metrics do not read it).
+topics:
+  - /joint_states
+  - /storm/joint_states_filtered
+  - /storm/command
+  - /goal_pose
+  - /diagnostics
+# Goal sets: a file of the package and the goals of it to use (indices).
+goal_sets:
+  hard_poses:
+    file: config/reaching_goals.yaml
+    key: goals
+    indices: [0, 1, 3, 4, 6, 7]
+  self_collision_targets:
+    file: config/self_collision_targets.yaml
+    key: targets
+    indices: [0, 1, 2, 3, 4]
+# Paper Table 2 (real Franka), STORM ("Ours") row: medians over 5 poses.
+paper_table2:
+  position_error_mm: 4.822
+  quaternion_error_pct: 0.4619
+  joint_path_length_rad: 3.41792
+  ee_path_length_m: 1.087688
+  max_joint_velocity_rad_s: 1.2701
+# Ablations (paper section 5). Each row sets mppi_planner parameters live on top
+# of the ablation's common ones; defaults are restored after the ablation.
+ablations:
+  particles:
+    goals: hard_poses
+    rows:
+      - {label: '100', parameters: {num_particles: 100}}
+      - {label: '200', parameters: {num_particles: 200}}
+      - {label: '500', parameters: {num_particles: 500}}
+      - {label: '1000', parameters: {num_particles: 1000}}
+  self_collision_weight:
+    goals: self_collision_targets
+    common: {scene_collision_mode: 'off'}
+    rows:
+      - {label: '0', parameters: {collision_weight: 0.0}}
+      - {label: '50', parameters: {collision_weight: 50.0}}
+      - {label: '1000', parameters: {collision_weight: 1000.0}}
+  # The hard poses keep every joint inside the inner 60 % of its range; the
+  # self-collision targets pull joints to their limits (paper Table 4).
+  joint_limit_weight:
+    goals: self_collision_targets
+    common: {scene_collision_mode: 'off'}
+    rows:
+      - {label: '0', parameters: {joint_limit_weight: 0.0}}
+      - {label: '50', parameters: {joint_limit_weight: 50.0}}
+      - {label: '100', parameters: {joint_limit_weight: 100.0}}
+      - {label: '500', parameters: {joint_limit_weight: 500.0}}
+      - {label: '1000', parameters: {joint_limit_weight: 1000.0}}
+  manipulability_weight:
+    goals: hard_poses
+    rows:
+      - {label: '0', parameters: {manipulability_weight: 0.0}}
+      - {label: '10', parameters: {manipulability_weight: 10.0}}
+      - {label: '100', parameters: {manipulability_weight: 100.0}}
+  stop_weight:
+    goals: hard_poses
+    rows:
+      - {label: '0', parameters: {stop_weight: 0.0}}
+      - {label: '100', parameters: {stop_weight: 100.0}}
+      - {label: '1000', parameters: {stop_weight: 1000.0}}
+  halton_vs_random:
+    goals: hard_poses
+    rows:
+      - {label: halton 100, parameters: {sampler: halton_bspline, num_particles: 100}}
+      - {label: random 100, parameters: {sampler: random_comb, num_particles: 100}}
+      - {label: halton 500, parameters: {sampler: halton_bspline, num_particles: 500}}
+      - {label: random 500, parameters: {sampler: random_comb, num_particles: 500}}
+  comb_vs_bspline:
+    goals: hard_poses
+    rows:
+      - {label: comb, parameters: {sampler: random_comb}}
+      - {label: bspline, parameters: {sampler: halton_bspline}}
+      - {label: mixed, parameters: {sampler: mixed}}
+  pose_norm:
+    goals: hard_poses
+    rows:
+      - {label: squared (Eq 1), parameters: {pose_norm: squared}}
+      - {label: linear (released STORM), parameters: {pose_norm: linear}}

@@ -1,0 +1,1 @@
+"""Experiments of scripts/evaluate: the paper's tables and figures reproduced in simulation."""

@@ -1,0 +1,39 @@
+"""scripts/evaluate reaching, reduced: two poses and one ablation row in a lockstep cell."""
+
+import csv
+
+import numpy as np
+from ros_harness import fresh_domain_id
+from storm_ros.evaluation import reaching
+
+PLOTS = ('ee_error.png', 'joint_positions.png', 'joint_velocities.png', 'planner_latency.png')
+
+
+def read_csv(path) -> list[dict]:
+    with open(path) as stream:
+        return list(csv.DictReader(stream))
+
+
+def test_reduced_evaluation_measures_every_trial_from_the_bag(tmp_path):
+    out = tmp_path / 'run'
+    code = reaching.main(['--out', str(out), '--poses', '2', '--experiments', 'table2',
+                          'particles', '--max-rows', '1', '--duration', '2.5',
+                          '--domain-id', str(fresh_domain_id())])
+    assert code == 0
+    trials = read_csv(out / 'trials.csv')
+    assert [(t['experiment'], t['row']) for t in trials] == [
+        ('table2', 'defaults')] * 2 + [('particles', '100')] * 2
+    for trial in trials:
+        # Every trial starts at the ready pose, 0.3-0.6 m from its goal: it got closer.
+        assert float(trial['position_error_mm']) < 250.0, trial
+        assert float(trial['joint_path_length_rad']) > 0.1, trial
+        assert 2.3 < float(trial['duration_s']) < 2.7, trial
+        assert np.isfinite(float(trial['latency_median_ms'])), trial
+    table2 = read_csv(out / 'table2.csv')
+    assert [row['row'] for row in table2] == [
+        'goal 0', 'goal 1', 'storm_ros (median)', 'paper STORM (real robot)']
+    ablation = read_csv(out / 'ablation_particles.csv')
+    assert [(row['row'], row['poses']) for row in ablation] == [('100', '2')]
+    for name in (*PLOTS, 'ablation_particles.png', 'results.md', 'bag/metadata.yaml'):
+        assert (out / name).is_file(), name
+    assert 'Table 2 analogue' in (out / 'results.md').read_text()
