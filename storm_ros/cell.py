@@ -76,7 +76,7 @@ class Cell:
     """
     The four cell nodes; ``parameters`` maps a node name to its ``-p`` overrides.
 
-    With ``bag`` (a folder that must not exist yet) a bag_recorder starts first
+    With ``bag`` (a folder that must not exist yet) a bag_recorder starts first and
     records there until ``stop()`` (config/bag_recorder.yaml's topics unless
     ``parameters['bag_recorder']`` says otherwise).
     """
