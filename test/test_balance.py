@@ -2,6 +2,7 @@
 
 import dataclasses
 import math
+import time
 
 from geometry_msgs.msg import PointStamped
 import numpy as np
@@ -182,14 +183,16 @@ def test_tracker_estimates_velocity_better_than_differences_and_refuses_bad_inpu
 
 
 def inject_bad_ball_positions(monitor, _index) -> None:
-    """Publish a NaN ball position and one in an unknown frame to the planner."""
+    """Publish NaN ball positions and ones in an unknown frame to the planner for 1 s."""
     publisher = monitor.node.create_publisher(PointStamped, '/ball/position', SENSOR)
     monitor.wait_for(lambda: publisher.get_subscription_count() > 0, 30.0, 'the planner')
-    for frame, value in (('panda_link0', math.nan), ('camera', 0.1)):
-        msg = PointStamped()
-        msg.header.frame_id, msg.header.stamp = frame, seconds_to_stamp(monitor.sim_time())
-        msg.point.x = msg.point.y = msg.point.z = value
-        publisher.publish(msg)
+    for _ in range(10):  # best effort, just matched: the first ones may not arrive
+        for frame, value in (('panda_link0', math.nan), ('camera', 0.1)):
+            msg = PointStamped()
+            msg.header.frame_id, msg.header.stamp = frame, seconds_to_stamp(monitor.sim_time())
+            msg.point.x = msg.point.y = msg.point.z = value
+            publisher.publish(msg)
+        time.sleep(0.1)
 
 
 def test_cell_brings_the_ball_towards_the_centre_and_refuses_bad_ball_input(scene, tmp_path):

@@ -21,7 +21,6 @@ episode keeps the ball on the tray and the median over all episodes is below
 """
 
 import argparse
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 import random
@@ -30,8 +29,10 @@ import threading
 import time
 
 from geometry_msgs.msg import PointStamped, PoseStamped
-import matplotlib
+from matplotlib.figure import Figure
+from matplotlib.patches import Rectangle
 import numpy as np
+from storm_ros.bag.metrics import format_table, write_csv
 from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor
 from storm_ros.nodes.messages import pose_to_arrays, stamp_to_seconds
@@ -196,13 +197,10 @@ def run_episodes(domain: int, episodes: int, duration: float, log_dir: Path | No
 
 def plot(episodes: list[Episode], tray: Tray, window: float, path: Path) -> Path:
     """Write Fig. 2 (ball x-y in the tray frame per episode) and distance over time as PNG."""
-    matplotlib.use('Agg')
-    from matplotlib.figure import Figure
-
     figure = Figure(figsize=(11, 5), layout='constrained')
     trajectories, distances = figure.subplots(1, 2, width_ratios=[1, 1.3])
     half = 100 * tray.half_extent
-    trajectories.add_patch(matplotlib.patches.Rectangle(
+    trajectories.add_patch(Rectangle(
         (-half[0], -half[1]), 2 * half[0], 2 * half[1], fill=False, color='0.3', lw=1.5))
     for i, episode in enumerate(episodes):
         xy = 100 * episode.ball[:, :2]
@@ -238,16 +236,6 @@ def rows(episodes: list[Episode], tray: Tray, window: float) -> list[dict]:
              'wall_s': e.wall_time} for i, e in enumerate(episodes)]
 
 
-def format_table(table: list[dict]) -> str:
-    """Return the rows as an aligned text table."""
-    def text(value):
-        return f'{value:.2f}' if isinstance(value, float) else str(value).lower()
-    widths = [max(len(c), *(len(text(r[c])) for r in table)) for c in COLUMNS]
-    lines = ['  '.join(c.rjust(w) for c, w in zip(COLUMNS, widths))]
-    lines += ['  '.join(text(r[c]).rjust(w) for c, w in zip(COLUMNS, widths)) for r in table]
-    return '\n'.join(lines)
-
-
 def main(argv=None) -> int:
     """Run the balance evaluation; return 0 when it meets the target, 1 otherwise."""
     parser = argparse.ArgumentParser(prog='scripts/evaluate balance', description=__doc__,
@@ -275,17 +263,14 @@ def main(argv=None) -> int:
         episodes = run_episodes(domain, args.episodes, args.duration, args.out / 'logs',
                                 bar.update)
     table = rows(episodes, tray, args.window)
-    with open(args.out / 'episodes.csv', 'w', newline='') as stream:
-        writer = csv.DictWriter(stream, fieldnames=COLUMNS)
-        writer.writeheader()
-        writer.writerows(table)
+    write_csv(table, args.out / 'episodes.csv')
     np.savez(args.out / 'trajectories.npz',
              **{f'episode_{i + 1}_time': e.time for i, e in enumerate(episodes)},
              **{f'episode_{i + 1}_ball': e.ball for i, e in enumerate(episodes)})
     figure = plot(episodes, tray, args.window, args.out / 'balance.png')
     median = float(np.median([r['median_last_cm'] for r in table]))
     left = sum(r['left_tray'] for r in table)
-    print(format_table(table))
+    print(format_table(table, list(COLUMNS)))
     print(f'median distance over the last {args.window:g} s: {median:.2f} cm '
           f'(target < {args.target:g} cm); ball left the tray in {left} of '
           f'{len(table)} episodes')

@@ -244,7 +244,7 @@ class MPPIPlannerNode(Node):
 
     # Outputs.
     def _receive_plans(self) -> None:
-        while self._running:
+        while self._running and self.context.ok():  # Ctrl-C shuts the context down first
             result = self.worker.receive(timeout=0.1)
             if result is None:
                 if not self.worker.alive():
