@@ -25,7 +25,7 @@ import numpy as np
 from storm_ros.bag.metrics import (
     COLUMNS, format_table, MetricSettings, ReachingMetrics, SegmentMetrics, write_csv)
 from storm_ros.bag.plots import plot_record
-from storm_ros.bag.reader import read_cell_bag
+from storm_ros.bag.reader import CellRecord, read_cell_bag
 from storm_ros.bench.timing import machine
 from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor
@@ -123,7 +123,7 @@ class CellSession:
 
 
 def measure(bag: Path, trials: list[Trial], ends: list[float],
-            planner: MPPISettings) -> tuple[list[SegmentMetrics], ReachingMetrics, object]:
+            planner: MPPISettings) -> tuple[list[SegmentMetrics], ReachingMetrics, CellRecord]:
     """Read the bag back and measure every trial."""
     robot = RobotModel.load()
     metrics = ReachingMetrics(Clearance(robot, Scene.load()), MetricSettings.for_planner(planner))
