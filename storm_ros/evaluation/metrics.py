@@ -5,19 +5,24 @@ from pathlib import Path
 
 from storm_ros.bag.metrics import COLUMNS, format_table, MetricSettings, ReachingMetrics, write_csv
 from storm_ros.bag.plots import plot_record
-from storm_ros.bag.reader import read_cell_bag
+from storm_ros.bag.reader import CellRecord, read_cell_bag
 from storm_ros.collision.clearance import Clearance
 from storm_ros.mpc.settings import MPPISettings
 from storm_ros.robot.model import RobotModel
 from storm_ros.sim.scene import Scene
 
 
+def read_for_metrics(bag: Path, planner: MPPISettings) -> tuple[ReachingMetrics, CellRecord]:
+    """Return the metrics of the default cell (robot, scene, planner) and the bag's record."""
+    robot = RobotModel.load()
+    metrics = ReachingMetrics(Clearance(robot, Scene.load()), MetricSettings.for_planner(planner))
+    return metrics, read_cell_bag(bag, robot.joint_names)
+
+
 def bag_metrics(bag: Path, out: Path, planner: MPPISettings | None = None) -> list[dict]:
     """Write metrics.csv and the plots of ``bag`` into ``out``; return the metric rows."""
     planner = planner or MPPISettings.defaults()
-    robot = RobotModel.load()
-    metrics = ReachingMetrics(Clearance(robot, Scene.load()), MetricSettings.for_planner(planner))
-    record = read_cell_bag(bag, robot.joint_names)
+    metrics, record = read_for_metrics(bag, planner)
     if not record.goals:
         raise ValueError(f'{bag}: no goals on /goal_pose, so no segments to measure')
     rows = [segment.row() for segment in metrics.segments(record)]

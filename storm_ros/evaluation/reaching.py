@@ -23,18 +23,16 @@ import sys
 from matplotlib.figure import Figure
 import numpy as np
 from storm_ros.bag.metrics import (
-    COLUMNS, format_table, MetricSettings, ReachingMetrics, SegmentMetrics, write_csv)
+    COLUMNS, format_table, ReachingMetrics, SegmentMetrics, write_csv)
 from storm_ros.bag.plots import plot_record
-from storm_ros.bag.reader import CellRecord, read_cell_bag
+from storm_ros.bag.reader import CellRecord
 from storm_ros.bench.timing import machine
 from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor
-from storm_ros.collision.clearance import Clearance
 from storm_ros.data import load_yaml
+from storm_ros.evaluation.metrics import read_for_metrics
 from storm_ros.mpc.settings import MPPISettings, PLANNER_FILE, PLANNER_NODE
-from storm_ros.robot.model import RobotModel
 from storm_ros.settings import parameter_file_values
-from storm_ros.sim.scene import Scene
 from tqdm import tqdm
 import yaml
 
@@ -125,9 +123,7 @@ class CellSession:
 def measure(bag: Path, trials: list[Trial], ends: list[float],
             planner: MPPISettings) -> tuple[list[SegmentMetrics], ReachingMetrics, CellRecord]:
     """Read the bag back and measure every trial."""
-    robot = RobotModel.load()
-    metrics = ReachingMetrics(Clearance(robot, Scene.load()), MetricSettings.for_planner(planner))
-    record = read_cell_bag(bag, robot.joint_names)
+    metrics, record = read_for_metrics(bag, planner)
     if len(record.goals) != len(trials):
         raise RuntimeError(f'{bag} holds {len(record.goals)} goals for {len(trials)} trials')
     return [metrics.segment(record, i, end) for i, end in enumerate(ends)], metrics, record
