@@ -133,6 +133,27 @@ class CellMonitor:
         msg.pose = arrays_to_pose(position, orientation)
         self.goal_publisher.publish(msg)
 
+    def send_goal_until_accepted(self, position, orientation, wall_timeout: float = 60.0):
+        """
+        Send a goal every second until the planner counts one more accepted goal.
+
+        /goal_pose is volatile: a goal sent before a just (re)started planner
+        has matched this publisher is lost. Raises TimeoutError.
+        """
+        def accepted() -> int:
+            with self._lock:
+                return int(self.diagnostics.get('/mppi_planner', {}).get('goals accepted', 0))
+        before = accepted()
+        end = time.monotonic() + wall_timeout
+        while time.monotonic() < end:
+            self.send_goal(position, orientation)
+            resend = time.monotonic() + 1.0
+            while time.monotonic() < resend:
+                if accepted() > before:
+                    return
+                time.sleep(0.02)
+        raise TimeoutError(f'no goal accepted by the planner within {wall_timeout} s')
+
     def goal_errors(self, goal) -> tuple[float, float]:
         """Return (position error m, quaternion error %) of the latest EE pose to a goal."""
         _, position, quaternion = self.ee_pose()

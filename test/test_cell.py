@@ -43,6 +43,15 @@ def contact_steps(monitor, kind: str) -> int:
     return int(simulator_values(monitor)[f'{kind}_contact_steps'])
 
 
+def shortfall(monitor, goal, seconds: float) -> str:
+    """Describe how far the cell is from ``goal`` and how its lockstep went (failure text)."""
+    position_error, quaternion_error = monitor.goal_errors(goal)
+    values = simulator_values(monitor)
+    return (f'{goal["name"]}: {1e3 * position_error:.2f} mm, {quaternion_error:.3f} % after '
+            f'{seconds} s; watchdog {values["watchdog_state"]}, lockstep timeouts '
+            f'{values["lockstep_timeouts"]}, planner latency {monitor.planner_latency()}')
+
+
 def assert_commands_within_limits(robot, monitor):
     q = np.array([c[1] for c in monitor.commands()])
     assert robot.limits.within_position(q).all()
@@ -54,9 +63,7 @@ def test_reaches_goals_around_the_obstacles(robot, cell):
         monitor.send_goal(goal['position'], goal['orientation'])
         reached = monitor.wait_until_reached(goal, timeout=8.0, position_tolerance=2e-3,
                                              quaternion_tolerance=0.2)
-        position_error, quaternion_error = monitor.goal_errors(goal)
-        assert reached is not None, (
-            f'{goal["name"]}: {1e3 * position_error:.2f} mm, {quaternion_error:.3f} % after 8 s')
+        assert reached is not None, shortfall(monitor, goal, 8.0)
     assert contact_steps(monitor, 'obstacle') == 0
     assert contact_steps(monitor, 'self') == 0
     assert int(simulator_values(monitor)['limit_violation_steps']) == 0
@@ -117,7 +124,7 @@ def test_parameter_change_takes_effect_and_bad_values_are_refused(cell):
                      30.0, 'the diagnostics to show the kept weight')
     reached = monitor.wait_until_reached(goal, timeout=8.0, position_tolerance=2e-3,
                                          quaternion_tolerance=0.2)
-    assert reached is not None
+    assert reached is not None, shortfall(monitor, goal, 8.0)
 
 
 def test_bad_goals_are_refused_and_the_last_good_goal_stays(cell):
@@ -150,7 +157,7 @@ def test_planner_crash_brakes_the_arm_and_a_restart_recovers(cell):
     running.start('mppi_planner', Cell.time_parameters('mppi_planner', lockstep=True))
     monitor.wait_for(lambda: simulator_values(monitor)['watchdog_state'] == 'tracking',
                      240.0, 'the restarted planner to command again')
-    monitor.send_goal(goal['position'], goal['orientation'])
+    monitor.send_goal_until_accepted(goal['position'], goal['orientation'])
     reached = monitor.wait_until_reached(goal, timeout=8.0, position_tolerance=2e-3,
                                          quaternion_tolerance=0.2)
-    assert reached is not None
+    assert reached is not None, shortfall(monitor, goal, 8.0)

@@ -76,29 +76,38 @@ def test_tool_axis_constraint_keeps_the_tool_vertical(robot):
     assert_within_limits(robot, trace)
 
 
-def overshoot(trace, start, goal_position):
-    """Largest distance (m) travelled past the goal along the start-to-goal line."""
-    direction = (goal_position - start) / np.linalg.norm(goal_position - start)
-    progress = (trace['ee_position'] - goal_position) @ direction
-    return max(0.0, progress.max())
+OVERSHOOT_OFFSETS = [[0.0, 0.35, -0.1], [0.2, -0.25, 0.0], [-0.15, 0.2, 0.15]]
+"""Goals of the overshoot test relative to the ready pose's end effector, m."""
 
 
-@pytest.mark.xfail(strict=True, reason='issue 3 stays open: 3.3 mm with the stop cost, 4.2 mm '
-                   'without. Near the goal the joints move far below the Eq 2 bound, so the stop '
-                   'cost is idle there; what limits overshoot is how hard the braking sequence '
-                   'brakes (see the stop-cost notes in README)')
+def overshoot(trace, goal_position) -> float:
+    """
+    Largest distance (m) the end effector regains after its closest approach so far.
+
+    In one dimension this is the classic overshoot past the goal. A projection
+    on the start-goal line would also count a curved approach that crosses the
+    goal plane off to the side, though it never came closer and went back.
+    """
+    distance = np.linalg.norm(trace['ee_position'] - goal_position, axis=1)
+    return float((distance - np.minimum.accumulate(distance)).max())
+
+
+@pytest.mark.xfail(strict=True, reason='issue 3 stays open: largest overshoot 8.7 mm with the '
+                   'stop cost and 4.2 mm without (500 particles); with 2000 particles 1.4 and '
+                   '2.2 mm. The mean plan itself overshoots: too few samples brake hard enough '
+                   '(see the stop-cost notes in README)')
 def test_stop_cost_prevents_overshoot(robot):
     results = {}
     for stop_weight in (MPPISettings.defaults().stop_weight, 0.0):
-        settings = dataclasses.replace(MPPISettings.defaults(), stop_weight=stop_weight,
-                                       velocity_weight=0.0)
-        controller = MPPIController(robot, settings)
-        harness = KinematicHarness(controller, robot.ready)
-        start, orientation = harness.ee_pose(robot.ready)
-        goal_position = start + np.array([0.0, 0.35, -0.1])
-        controller.set_goal(goal_position, orientation)
-        trace = harness.run(4.0).arrays()
-        results[stop_weight] = overshoot(trace, start, goal_position)
-    with_stop, without_stop = results[MPPISettings.defaults().stop_weight], results[0.0]
+        settings = dataclasses.replace(MPPISettings.defaults(), stop_weight=stop_weight)
+        for offset in OVERSHOOT_OFFSETS:
+            controller = MPPIController(robot, settings)
+            harness = KinematicHarness(controller, robot.ready)
+            start, orientation = harness.ee_pose(robot.ready)
+            goal_position = start + np.asarray(offset)
+            controller.set_goal(goal_position, orientation)
+            trace = harness.run(4.0).arrays()
+            results.setdefault(stop_weight, []).append(overshoot(trace, goal_position))
+    with_stop, without_stop = max(results[MPPISettings.defaults().stop_weight]), max(results[0.0])
     assert with_stop < 2e-3, f'overshoot with the stop cost {with_stop * 1e3:.2f} mm'
     assert without_stop > 2e-3, f'overshoot without the stop cost {without_stop * 1e3:.2f} mm'

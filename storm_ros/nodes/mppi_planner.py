@@ -118,6 +118,8 @@ class MPPIPlannerNode(Node):
         self._goal = None
         self._next_tick = -math.inf
         self._last_state_stamp = None
+        self._last_q = None
+        self._overrun_tick = None
         self._last_qdd = np.zeros(self.robot.dof)
         self._compute_times = deque(maxlen=200)
         self._unreported_times = []
@@ -178,7 +180,9 @@ class MPPIPlannerNode(Node):
             self.reporter.fault('joint state', str(exc))
             return
         with self._lock:
-            if stamp + 1e-6 < self._next_tick:
+            self._last_state_stamp = stamp
+            tick = self._next_tick
+            if stamp + 1e-6 < tick:
                 plan = self._last_plan
                 if plan is not None and abs(plan.time - stamp) < 1e-6 and not self._stale:
                     # The lockstep simulator re-sends a tick's state while it waits:
@@ -186,6 +190,10 @@ class MPPIPlannerNode(Node):
                     self.command_publisher.publish(self._command(plan,
                                                                  seconds_to_stamp(plan.time)))
                 return
+        # Checked before deserialising: under load the worker is busy for most 1 kHz states.
+        if self.worker.busy_with is not None:
+            self._overrun(tick)
+            return
         try:
             q, qd, _ = joint_state_arrays(deserialize_message(data, JointState), self.names)
             if qd is None:
@@ -194,15 +202,19 @@ class MPPIPlannerNode(Node):
             self.reporter.fault('joint state', str(exc))
             return
         with self._lock:
-            self._last_state_stamp = stamp
             self._last_q = q
             period = self.mppi.current.control_period
-            tick = self._next_tick
             self._next_tick = (math.floor(stamp / period + 1e-6) + 1) * period
             qdd = self._last_qdd
         if self.worker.request(stamp, q, qd, qdd) is None:
-            with self._lock:  # the next state of this tick (or its re-send) tries again
+            with self._lock:
                 self._next_tick = tick
+            self._overrun(tick)
+
+    def _overrun(self, tick: float) -> None:
+        """Count a tick the busy worker could not take once; its later states retry it."""
+        if tick != self._overrun_tick:
+            self._overrun_tick = tick
             self.reporter.fault('overrun', 'planner still busy at a control tick: tick delayed',
                                 rejected=False)
 
@@ -346,7 +358,7 @@ class MPPIPlannerNode(Node):
             unreported, self._unreported_times = self._unreported_times, []
             stamps = np.array(self._plan_stamps)
             applied = dict(self._settings_applied_at)
-            q = getattr(self, '_last_q', None)
+            q = self._last_q
         status = 'holding (no goal yet)' if goal is None else 'tracking goal'
         level = DiagnosticStatus.OK
         if stale:
