@@ -266,7 +266,12 @@ class MPPIPlannerNode(Node):
             if isinstance(result, str):
                 self.reporter.fault('worker', result)
                 continue
-            self._on_plan(result)
+            try:
+                self._on_plan(result)
+            except Exception:  # noqa: B902 - rclpy raises RCLError once the context is gone
+                if self.context.ok():
+                    raise
+                return  # Ctrl-C shut the context down while this plan went out
 
     def _on_plan(self, plan) -> None:
         with self._lock:
