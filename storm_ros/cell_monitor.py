@@ -141,8 +141,7 @@ class CellMonitor:
         has matched this publisher is lost. Raises TimeoutError.
         """
         def accepted() -> int:
-            with self._lock:
-                return int(self.diagnostics.get('/mppi_planner', {}).get('goals accepted', 0))
+            return int(self.status_values('/mppi_planner').get('goals accepted', 0))
         before = accepted()
         end = time.monotonic() + wall_timeout
         while time.monotonic() < end:
@@ -189,11 +188,15 @@ class CellMonitor:
             values = [c for t, c in self._clearance if t >= start]
         return min(values) if values else float('inf')
 
+    def status_values(self, name_suffix: str) -> dict[str, str]:
+        """Return the latest values of the diagnostic status whose name ends so ({} if none)."""
+        with self._lock:
+            return next((dict(values) for name, values in self.diagnostics.items()
+                         if name.endswith(name_suffix)), {})
+
     def planner_latency(self) -> str:
         """Return the planner's reported latency 'median / p95 ms'."""
-        with self._lock:
-            values = next((v for name, v in self.diagnostics.items()
-                           if name.endswith('mppi_planner/controller')), {})
+        values = self.status_values('mppi_planner/controller')
         if 'latency_median_ms' not in values:
             return 'n/a'
         return f'{values["latency_median_ms"]} / {values["latency_p95_ms"]} ms'

@@ -5,7 +5,8 @@ Starts torque_controller (MuJoCo, realtime unless --lockstep), joint_state_filte
 pointcloud_filter, mppi_planner and bag_recorder as separate processes, sends the goals of
 config/demo_goals.yaml one after the other on /goal_pose, and prints per goal
 the position / orientation error, time to reach, smallest clearance between the
-robot's spheres and the scene obstacles, and the planner's latency.
+robot's spheres and the scene obstacles, and the planner's latency. A realtime
+run whose commands mostly arrived after the watchdog's command_timeout says so.
 """
 
 import argparse
@@ -61,6 +62,23 @@ def format_result(r: GoalResult) -> str:
             f'min clearance {1e3 * r.min_clearance:6.1f} mm  planner latency {r.latency_ms}')
 
 
+def stale_command_hint(simulator: dict[str, str]) -> str | None:
+    """
+    Explain a realtime run whose commands mostly came too late, or return None.
+
+    simulator: the torque_controller's diagnostic values (commands_stale,
+    commands_accepted, command_latency_median_ms, ...).
+    """
+    stale = int(simulator.get('commands_stale', 0))
+    accepted = int(simulator.get('commands_accepted', 0))
+    if stale <= accepted:
+        return None
+    return (f'{stale} of {stale + accepted} well-formed commands arrived older than the '
+            f"controller's command_timeout (median latency "
+            f'{simulator.get("command_latency_median_ms", "n/a")} ms): the planner cannot keep '
+            'up in real time here; run with --lockstep (scripts/demo)')
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument('--lockstep', action='store_true',
@@ -84,6 +102,9 @@ def main(argv=None) -> int:
         reached = sum(r.time_to_reach is not None for r in results)
         print(f'{reached}/{len(results)} goals reached; smallest clearance '
               f'{1e3 * min(r.min_clearance for r in results):.1f} mm')
+        hint = stale_command_hint(monitor.status_values('simulator'))
+        if hint is not None:
+            print(hint)
         return 0 if reached == len(results) else 1
     except KeyboardInterrupt:
         print('interrupted')

@@ -33,13 +33,12 @@ def cell(request, tmp_path):
 
 def simulator_values(monitor) -> dict:
     """Return the torque_controller's latest diagnostic values."""
-    return next(v for name, v in monitor.diagnostics.items() if name.endswith('simulator'))
+    return monitor.status_values('simulator')
 
 
 def contact_steps(monitor, kind: str) -> int:
     """Return the physics steps with robot contacts of ``kind`` (obstacle, self) so far."""
-    monitor.wait_for(lambda: any(n.endswith('simulator') for n in monitor.diagnostics), 30.0,
-                     'simulator diagnostics')
+    monitor.wait_for(lambda: simulator_values(monitor), 30.0, 'simulator diagnostics')
     return int(simulator_values(monitor)[f'{kind}_contact_steps'])
 
 
@@ -97,8 +96,8 @@ def test_without_the_collision_cost_the_same_goal_collides(cell):
 
 
 def planner_values(monitor) -> dict:
-    return next(v for name, v in monitor.diagnostics.items()
-                if name.endswith('mppi_planner/controller'))
+    """Return the planner's latest controller diagnostic values."""
+    return monitor.status_values('mppi_planner/controller')
 
 
 def test_parameter_change_takes_effect_and_bad_values_are_refused(cell):
