@@ -91,17 +91,14 @@ class ReachingMetrics:
     def __init__(self, clearance: Clearance, settings: MetricSettings):
         self.clearance = clearance
         self.settings = settings
-        robot = clearance.robot
-        self._kinematics = robot.kinematics(dtype=torch.float64)
-        self._soft_lower, self._soft_upper = (
-            b.numpy() for b in soft_bounds(torch.as_tensor(robot.limits.lower),
-                                           torch.as_tensor(robot.limits.upper),
-                                           settings.joint_limit_margin))
+        limits = clearance.robot.limits
+        self._soft_lower, self._soft_upper = soft_bounds(limits.lower, limits.upper,
+                                                         settings.joint_limit_margin)
 
     def ee_poses(self, q) -> tuple[np.ndarray, np.ndarray]:
         """Return EE positions (N, 3) m and quaternions (N, 4) x, y, z, w of q (N, n) rad."""
-        result = self._kinematics(torch.as_tensor(np.asarray(q, float)), jacobian=False,
-                                  spheres=False)
+        result = self.clearance.kinematics(torch.as_tensor(np.asarray(q, float)),
+                                           jacobian=False, spheres=False)
         return result.ee_position.numpy(), matrix_to_quat_xyzw(result.ee_rotation.numpy())
 
     def segments(self, record: CellRecord) -> list[SegmentMetrics]:

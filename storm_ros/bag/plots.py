@@ -13,6 +13,7 @@ from matplotlib.figure import Figure
 import numpy as np
 from storm_ros.bag.metrics import ReachingMetrics
 from storm_ros.bag.reader import CellRecord
+from storm_ros.mpc.costs.joint_limits import soft_bounds
 from storm_ros.mpc.schedule import time_steps, time_to_end
 from storm_ros.mpc.settings import MPPISettings
 from storm_ros.robot.model import RobotModel
@@ -67,14 +68,13 @@ def plot_joint_positions(record: CellRecord, robot: RobotModel, planner: MPPISet
     """Joint positions against the hard limits (red) and the soft limits (dashed)."""
     fig, axes = _joint_grid(robot)
     limits = robot.limits
-    span = limits.upper - limits.lower
+    soft = soft_bounds(limits.lower, limits.upper, planner.joint_limit_margin)
     for j, ax in enumerate(axes):
         ax.plot(record.state_time, record.position[:, j], lw=1)
         ax.axhline(limits.lower[j], color='r', lw=0.8)
         ax.axhline(limits.upper[j], color='r', lw=0.8)
-        for bound in (limits.lower[j] + planner.joint_limit_margin * span[j],
-                      limits.upper[j] - planner.joint_limit_margin * span[j]):
-            ax.axhline(bound, color='r', ls='--', lw=0.8)
+        for bound in soft:
+            ax.axhline(bound[j], color='r', ls='--', lw=0.8)
         ax.set_ylabel(f'q{j + 1} (rad)')
     _goal_lines(axes, record)
     return _save(fig, path)

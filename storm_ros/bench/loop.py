@@ -27,10 +27,6 @@ def add_arguments(parser) -> None:
                         help='torch threads of the planner worker (default: config/planner.yaml)')
 
 
-def values_of(monitor: CellMonitor, suffix: str) -> dict:
-    return next((v for name, v in monitor.diagnostics.items() if name.endswith(suffix)), {})
-
-
 def run(args) -> None:
     domain = random.randint(1, 200)
     planner = {'num_particles': args.particles[0]}
@@ -58,8 +54,8 @@ def run(args) -> None:
                                if start <= t <= start + args.window])
             rate = (len(stamps) - 1) / (stamps[-1] - stamps[0]) if len(stamps) > 1 else 0.0
             time.sleep(1.5)  # diagnostics are published once per second
-            controller = values_of(monitor, 'simulator')
-            planner = values_of(monitor, 'mppi_planner/controller')
+            controller = monitor.status_values('simulator')
+            planner = monitor.status_values('mppi_planner/controller')
             print(f'particles {count:5d}  commands {rate:6.1f} Hz  latency state->controller '
                   f'median {controller.get("command_latency_median_ms", "n/a")} ms '
                   f'p95 {controller.get("command_latency_p95_ms", "n/a")} ms  worker step '

@@ -62,8 +62,7 @@ def run(args) -> None:
             time.sleep(min(8.0, max(0.0, end - time.monotonic())))
         cell.processes['torque_controller'].stop()  # the streams end here
         time.sleep(2.5)  # so the last diagnostics count everything
-        counters = {node: next((v for name, v in monitor.diagnostics.items()
-                                if name.endswith(node)), {})
+        counters = {node: monitor.status_values(node)
                     for node in ('bag_recorder', *PUBLISHED.values())}
     finally:
         monitor.close()

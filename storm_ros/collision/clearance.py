@@ -22,7 +22,7 @@ class Clearance:
         self.robot = robot
         self.scene = scene
         self.self_collision = AnalyticSelfCollision(robot, dtype=torch.float64)
-        self._kinematics = self.self_collision.kinematics
+        self.kinematics = self.self_collision.kinematics  # float64, shared with the metrics
         self._moving = np.array([i for i, link in enumerate(robot.spheres.link)
                                  if link != BASE_LINK])
 
@@ -37,7 +37,7 @@ class Clearance:
         q = torch.as_tensor(np.asarray(q, float).reshape(-1, self.robot.dof))
         if not self.scene.obstacles:
             return np.full(len(q), np.inf)
-        centres = self._kinematics(q, jacobian=False).sphere_centers.numpy()[:, self._moving]
+        centres = self.kinematics(q, jacobian=False).sphere_centers.numpy()[:, self._moving]
         radius = self.robot.spheres.radius[self._moving]
         flat = centres.reshape(-1, 3)
         distance = np.min([item.signed_distance(flat) for item in self.scene.obstacles], axis=0)

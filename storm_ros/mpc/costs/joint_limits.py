@@ -10,8 +10,8 @@ positions and for velocities (range [-v_max, v_max]).
 import torch
 
 
-def soft_bounds(lower: torch.Tensor, upper: torch.Tensor, margin: float):
-    """Return the bounds (n,), (n,) shrunk by ``margin`` of the range at both ends."""
+def soft_bounds(lower, upper, margin: float):
+    """Return the bounds (n,), (n,) shrunk by ``margin`` of the range (tensors or arrays)."""
     shrink = margin * (upper - lower)
     return lower + shrink, upper - shrink
 
