@@ -76,8 +76,12 @@ def test_tool_axis_constraint_keeps_the_tool_vertical(robot):
     assert_within_limits(robot, trace)
 
 
-OVERSHOOT_OFFSETS = [[0.0, 0.35, -0.1], [0.2, -0.25, 0.0], [-0.15, 0.2, 0.15]]
+OVERSHOOT_OFFSETS = [[0.0, 0.35, -0.1], [0.2, -0.25, 0.0], [-0.15, 0.2, 0.15],
+                     [0.15, 0.3, 0.0], [-0.2, -0.2, 0.1], [0.1, 0.0, -0.3]]
 """Goals of the overshoot test relative to the ready pose's end effector, m."""
+
+SHORT_HORIZON = {'horizon': 30, 'uniform_steps': 30, 'max_dt': 0.02}
+"""30 steps of 0.02 s: 0.6 s, where the stop cost shows (paper section 5.2.4)."""
 
 
 def overshoot(trace, goal_position) -> float:
@@ -92,22 +96,28 @@ def overshoot(trace, goal_position) -> float:
     return float((distance - np.minimum.accumulate(distance)).max())
 
 
-@pytest.mark.xfail(strict=True, reason='issue 3 stays open: largest overshoot 8.7 mm with the '
-                   'stop cost and 4.2 mm without (500 particles); with 2000 particles 1.4 and '
-                   '2.2 mm. The mean plan itself overshoots: too few samples brake hard enough '
-                   '(see the stop-cost notes in README)')
+def largest_overshoot(robot, settings, offsets) -> float:
+    """Return the largest overshoot (m) of 4 s reaches from the ready pose to each offset."""
+    overshoots = []
+    for offset in offsets:
+        controller = MPPIController(robot, settings)
+        harness = KinematicHarness(controller, robot.ready)
+        start, orientation = harness.ee_pose(robot.ready)
+        goal_position = start + np.asarray(offset)
+        controller.set_goal(goal_position, orientation)
+        overshoots.append(overshoot(harness.run(4.0).arrays(), goal_position))
+    return max(overshoots)
+
+
 def test_stop_cost_prevents_overshoot(robot):
-    results = {}
-    for stop_weight in (MPPISettings.defaults().stop_weight, 0.0):
-        settings = dataclasses.replace(MPPISettings.defaults(), stop_weight=stop_weight)
-        for offset in OVERSHOOT_OFFSETS:
-            controller = MPPIController(robot, settings)
-            harness = KinematicHarness(controller, robot.ready)
-            start, orientation = harness.ee_pose(robot.ready)
-            goal_position = start + np.asarray(offset)
-            controller.set_goal(goal_position, orientation)
-            trace = harness.run(4.0).arrays()
-            results.setdefault(stop_weight, []).append(overshoot(trace, goal_position))
-    with_stop, without_stop = max(results[MPPISettings.defaults().stop_weight]), max(results[0.0])
-    assert with_stop < 2e-3, f'overshoot with the stop cost {with_stop * 1e3:.2f} mm'
-    assert without_stop > 2e-3, f'overshoot without the stop cost {without_stop * 1e3:.2f} mm'
+    defaults = MPPISettings.defaults()
+    default_horizon = largest_overshoot(robot, defaults, OVERSHOOT_OFFSETS[:3])
+    assert default_horizon < 2e-3, f'overshoot {default_horizon * 1e3:.2f} mm'
+    short = dataclasses.replace(defaults, **SHORT_HORIZON)
+    with_stop = largest_overshoot(robot, short, OVERSHOOT_OFFSETS)
+    without_stop = largest_overshoot(robot, dataclasses.replace(short, stop_weight=0.0),
+                                     OVERSHOOT_OFFSETS)
+    assert with_stop < 2e-3, (f'short horizon: overshoot with the stop cost '
+                              f'{with_stop * 1e3:.2f} mm')
+    assert without_stop > 2e-3, (f'short horizon: overshoot without the stop cost '
+                                 f'{without_stop * 1e3:.2f} mm')

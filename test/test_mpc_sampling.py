@@ -4,6 +4,8 @@ import dataclasses
 
 import numpy as np
 import pytest
+from storm_ros.mpc.controller import MPPIController
+from storm_ros.mpc.rollout import integrate
 from storm_ros.mpc.sampling import comb_filtered, halton_bspline, NoiseSampler
 from storm_ros.mpc.schedule import shift_in_time, start_times, time_steps
 from storm_ros.mpc.settings import MPPISettings
@@ -39,19 +41,35 @@ def test_comb_filter_formula():
 
 
 def test_mixed_sampler_takes_the_ratio():
-    sampler = NoiseSampler('mixed', 7, 4, (0.3, 0.4, 0.3), 0.6, True, 0, 'cpu', torch.float64)
+    sampler = NoiseSampler('mixed', 7, 4, (0.3, 0.4, 0.3), 0.6, True, False, 0, 'cpu',
+                           torch.float64)
     noise = sampler.sample(100, 30).numpy()
     splines, combs = noise[:60], noise[60:]
     assert mean_abs_jerk(splines) < 0.2 * mean_abs_jerk(combs)
 
 
 def test_fixed_samples_are_reused_and_fresh_samples_change():
-    fixed = NoiseSampler('halton_bspline', 7, 4, (0.3, 0.4, 0.3), 1.0, True, 0, 'cpu',
+    fixed = NoiseSampler('halton_bspline', 7, 4, (0.3, 0.4, 0.3), 1.0, True, False, 0, 'cpu',
                          torch.float32)
     assert fixed.sample(50, 30) is fixed.sample(50, 30)
-    fresh = NoiseSampler('random_comb', 7, 4, (0.3, 0.4, 0.3), 0.0, False, 0, 'cpu',
+    fresh = NoiseSampler('random_comb', 7, 4, (0.3, 0.4, 0.3), 0.0, False, False, 0, 'cpu',
                          torch.float32)
     assert not torch.allclose(fresh.sample(50, 30), fresh.sample(50, 30))
+
+
+def test_flipped_signs_keep_the_fixed_samples_per_joint():
+    def sampler(flip_signs):
+        return NoiseSampler('mixed', 7, 4, (0.3, 0.4, 0.3), 0.6, True, flip_signs, 0, 'cpu',
+                            torch.float64)
+    fixed = sampler(False).sample(200, 30)
+    flipping = sampler(True)
+    first, second = flipping.sample(200, 30), flipping.sample(200, 30)
+    assert not torch.equal(first, second)
+    for flipped in (first, second):
+        # Each (sequence, joint) is the fixed sample times one sign for the whole horizon.
+        signs = flipped / fixed
+        torch.testing.assert_close(signs, signs[:, :1].expand_as(signs))
+        assert set(signs[:, 0].flatten().tolist()) == {-1.0, 1.0}
 
 
 def test_default_schedule_matches_released_storm():
@@ -85,7 +103,9 @@ def test_shift_follows_time_on_the_non_uniform_schedule():
                                     {'horizon': 1}, {'stop_weight': -5.0},
                                     {'temperature': 0.0}, {'sampler': 'sobol'},
                                     {'position_axis_weights': [1.0, 1.0]},
-                                    {'num_particles': 5000}])
+                                    {'num_particles': 5000}, {'braking_delays': []},
+                                    {'braking_delays': [-0.1]},
+                                    {'braking_acceleration_fraction': 0.0}])
 def test_settings_reject_bad_values(change):
     with pytest.raises(ValueError):
         updated(MPPISettings.defaults(), change)
@@ -96,3 +116,26 @@ def test_settings_need_every_field():
     del values['horizon']
     with pytest.raises(ValueError, match='horizon'):
         settings_from_mapping(MPPISettings, values)
+
+
+def test_braking_sequences_follow_the_mean_then_stop(robot):
+    settings = updated(MPPISettings.defaults(), {'braking_delays': [0.0, 0.1, 0.5]})
+    controller = MPPIController(robot, settings, dtype=torch.float64)
+    acceleration = torch.linspace(-0.5, 0.5, robot.dof, dtype=torch.float64)
+    controller.mean[:] = acceleration
+    qd0 = torch.linspace(0.4, -0.4, robot.dof, dtype=torch.float64)
+    sequences = controller._braking(qd0)
+    rollout = integrate(torch.zeros(robot.dof, dtype=torch.float64), qd0, sequences,
+                        controller.dt)
+    starts = start_times(controller.dt)
+    deceleration = (settings.braking_acceleration_fraction
+                    * torch.as_tensor(robot.limits.acceleration))
+    for sequence, qd, delay in zip(sequences, rollout.qd, settings.braking_delays):
+        coasting = starts < delay - 1e-6
+        torch.testing.assert_close(sequence[coasting], acceleration.expand_as(sequence[coasting]))
+        braking = sequence[~coasting]
+        assert (braking.abs() <= deceleration + 1e-12).all()
+        torch.testing.assert_close(qd[-1], torch.zeros(robot.dof, dtype=torch.float64))
+        # Once at rest, a joint stays at rest.
+        stopped = qd.abs() < 1e-9
+        assert torch.equal(stopped, stopped.cummax(dim=0).values)

@@ -84,8 +84,8 @@ class MPPIController:
     def _build(self, settings: MPPISettings) -> None:
         self.sampler = NoiseSampler(
             settings.sampler, self.robot.dof, settings.knot_scale, settings.comb_coefficients,
-            settings.bspline_fraction, settings.fixed_samples, settings.seed, self.device,
-            self.dtype)
+            settings.bspline_fraction, settings.fixed_samples, settings.flip_signs, settings.seed,
+            self.device, self.dtype)
         self.dt64 = time_steps(settings.horizon, settings.base_dt, settings.uniform_steps,
                                settings.max_dt)
         self.dt = self.dt64.to(self.device, self.dtype)
@@ -114,7 +114,7 @@ class MPPIController:
         self.settings = settings
         schedule = ('horizon', 'base_dt', 'uniform_steps', 'max_dt')
         sampling = ('sampler', 'knot_scale', 'comb_coefficients', 'bspline_fraction',
-                    'fixed_samples', 'seed', 'discount')
+                    'fixed_samples', 'flip_signs', 'seed', 'discount')
         if any(getattr(settings, f) != getattr(old, f) for f in schedule + sampling):
             old_times = start_times(self.dt64)
             self._build(settings)
@@ -147,29 +147,38 @@ class MPPIController:
 
     def _braking(self, qd0: torch.Tensor) -> torch.Tensor:
         """
-        Return the sequence (H, n) that stops every joint from qd0 (n,) rad/s.
+        Return coast-then-brake sequences (D, H, n), one per braking delay.
 
-        It decelerates at the stop cost's acceleration (stop_acceleration_fraction
-        of the limits) until the joint is at rest, then applies zero.
+        Sequence d follows the mean over the steps that start before delay d,
+        then decelerates every joint from its velocity there (start velocity
+        qd0 (n,) rad/s) at braking_acceleration_fraction of the limits until it
+        is at rest, then applies zero. They give MPPI candidates that arrive
+        and stop, which the noise around a moving mean rarely contains.
         """
-        deceleration = self.settings.stop_acceleration_fraction * self._acceleration_limit
-        stop_time = qd0.abs() / deceleration
-        starts = start_times(self.dt64).to(self.dtype)
-        braking = (stop_time[None] - starts[:, None]).clamp(min=0).minimum(self.dt[:, None])
-        return -torch.sign(qd0) * deceleration * braking / self.dt[:, None]
+        s = self.settings
+        deceleration = s.braking_acceleration_fraction * self._acceleration_limit
+        starts = start_times(self.dt)
+        delays = torch.as_tensor(s.braking_delays, dtype=self.dtype, device=self.device)
+        coasting = (starts[None] < delays[:, None] - 1e-6).to(self.dtype)
+        coast = coasting[..., None] * self.mean
+        velocity = qd0 + torch.einsum('dhn,h->dn', coast, self.dt)
+        stop_time = (coasting @ self.dt)[:, None] + velocity.abs() / deceleration
+        braking = (stop_time[:, None] - starts[None, :, None]).clamp(min=0)
+        braking = braking.minimum(self.dt[:, None]) * (1 - coasting)[..., None]
+        return coast - torch.sign(velocity)[:, None] * deceleration * braking / self.dt[:, None]
 
     def _sample(self, qd0: torch.Tensor) -> torch.Tensor:
         """
         Return acceleration sequences (K, H, n): noise around the mean + special ones.
 
-        The special sequences are the mean itself, the previous best, one that
-        brakes to rest, and zero_acceleration_particles of zero acceleration.
+        The special sequences are the mean itself, the previous best, the
+        braking ones and zero_acceleration_particles of zero acceleration.
         """
         s = self.settings
-        special = SPECIAL_SEQUENCES + s.zero_acceleration_particles
+        special = SPECIAL_SEQUENCES + len(s.braking_delays) + s.zero_acceleration_particles
         noise = self.sampler.sample(s.num_particles - special, s.horizon)
         samples = self.mean + self.std * noise
-        extra = [self.mean[None], self.best[None], self._braking(qd0)[None],
+        extra = [self.mean[None], self.best[None], self._braking(qd0),
                  torch.zeros(s.zero_acceleration_particles, s.horizon, self.robot.dof,
                              dtype=self.dtype, device=self.device)]
         samples = torch.cat([samples] + extra)

@@ -66,18 +66,23 @@ class NoiseSampler:
     'mixed' takes ``bspline_fraction`` of the sequences from the B-spline sampler
     and the rest from the comb filter. With ``fixed`` the samples are computed
     once per (K, H) and reused every iteration (released STORM); otherwise each
-    call draws fresh ones (the seed advances).
+    call draws fresh ones (the seed advances). With ``flip_signs`` every call
+    multiplies each sequence's noise on each joint by a random sign: fresh
+    directions at no sampling cost, the same smoothness and distribution.
     """
 
     def __init__(self, kind: str, dof: int, knot_scale: int, comb_coefficients,
-                 bspline_fraction: float, fixed: bool, seed: int, device, dtype):
+                 bspline_fraction: float, fixed: bool, flip_signs: bool, seed: int, device,
+                 dtype):
         self.kind = kind
         self.dof = dof
         self.knot_scale = knot_scale
         self.comb_coefficients = tuple(comb_coefficients)
         self.bspline_fraction = bspline_fraction
         self.fixed = fixed
+        self.flip_signs = flip_signs
         self.seed = seed
+        self._signs = torch.Generator().manual_seed(seed)
         self.device, self.dtype = device, dtype
         self._cache: dict[tuple[int, int], torch.Tensor] = {}
         self._draws = 0
@@ -96,11 +101,15 @@ class NoiseSampler:
         """Return unit noise (count, horizon, n)."""
         key = (count, horizon)
         if self.fixed and key in self._cache:
-            return self._cache[key]
-        seed = self.seed if self.fixed else self.seed + self._draws
-        self._draws += 1
-        noise = torch.as_tensor(self._draw(count, horizon, seed), dtype=self.dtype,
-                                device=self.device)
-        if self.fixed:
-            self._cache = {key: noise}
-        return noise
+            noise = self._cache[key]
+        else:
+            seed = self.seed if self.fixed else self.seed + self._draws
+            self._draws += 1
+            noise = torch.as_tensor(self._draw(count, horizon, seed), dtype=self.dtype,
+                                    device=self.device)
+            if self.fixed:
+                self._cache = {key: noise}
+        if not self.flip_signs:
+            return noise
+        signs = torch.randint(0, 2, (count, 1, self.dof), generator=self._signs) * 2 - 1
+        return noise * signs.to(self.device, self.dtype)

@@ -13,8 +13,8 @@ from storm_ros.settings import load_settings, setting
 PLANNER_FILE = 'config/planner.yaml'
 PLANNER_NODE = 'mppi_planner'
 
-SPECIAL_SEQUENCES = 3
-"""Sequences sampled besides the noise and the zero-acceleration ones: mean, best, braking."""
+SPECIAL_SEQUENCES = 2
+"""Sequences sampled besides the noise, the braking and the zero-acceleration ones: mean, best."""
 
 
 @dataclass(frozen=True)
@@ -39,9 +39,15 @@ class MPPISettings:
     comb_coefficients: list[float] = setting('comb filter b0, b1, b2', -10.0, 10.0)
     fixed_samples: bool = setting('reuse one precomputed noise set (released STORM) '
                                   'instead of fresh noise every iteration')
+    flip_signs: bool = setting('flip the sign of the noise of every sequence on every joint '
+                               'at random each iteration (fresh directions from fixed samples)')
     seed: int = setting('noise seed', 0, 2 ** 31 - 1)
     zero_acceleration_particles: int = setting('particles that apply zero acceleration',
                                                0, 1000)
+    braking_delays: list[float] = setting('one braking particle per value: follow the mean '
+                                          'for this long, then brake to rest (s)', 0.0, 10.0)
+    braking_acceleration_fraction: float = setting('fraction of the acceleration limits the '
+                                                   'braking particles decelerate at', 0.01, 1.0)
     noise_std: float = setting('initial and reset standard deviation of the acceleration '
                                'noise (rad/s^2)', 1e-4, 100.0)
     min_noise_std: float = setting('lower bound of the adapted noise std (rad/s^2)',
@@ -102,10 +108,13 @@ class MPPISettings:
         if self.num_particles > self.max_particles:
             raise ValueError(f'num_particles {self.num_particles} exceeds max_particles '
                              f'{self.max_particles}')
-        if self.num_particles <= self.zero_acceleration_particles + SPECIAL_SEQUENCES:
+        if not self.braking_delays:
+            raise ValueError('braking_delays needs at least one value')
+        special = self.zero_acceleration_particles + len(self.braking_delays)
+        if self.num_particles <= special + SPECIAL_SEQUENCES:
             raise ValueError(f'num_particles must exceed zero_acceleration_particles + '
-                             f'{SPECIAL_SEQUENCES} (the mean, the previous best and a braking '
-                             'sequence)')
+                             f'len(braking_delays) + {SPECIAL_SEQUENCES} (the mean and the '
+                             'previous best)')
         if self.max_dt < self.base_dt:
             raise ValueError('max_dt must be >= base_dt')
         if self.min_noise_std > self.noise_std:
