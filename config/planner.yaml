@@ -17,7 +17,7 @@ mppi_planner:
     flip_signs: true
     seed: 0
     zero_acceleration_particles: 2
-    braking_delays: [0.1, 0.2, 0.3, 0.5]
+    braking_delays: [0.1, 0.2]
     braking_acceleration_fraction: 0.5
     noise_std: 0.3
     min_noise_std: 0.02

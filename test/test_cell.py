@@ -82,7 +82,7 @@ def run_detour(monitor) -> tuple[float | None, float]:
 def test_obstacle_across_the_path_is_avoided(cell):
     _, monitor = cell
     reached, clearance = run_detour(monitor)
-    assert reached is not None
+    assert reached is not None, shortfall(monitor, DETOUR['goal'], 8.0)
     assert clearance > 0.0
     assert contact_steps(monitor, 'obstacle') == 0
 
