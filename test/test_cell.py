@@ -106,7 +106,6 @@ def test_parameter_change_takes_effect_and_bad_values_are_refused(cell):
     monitor.send_goal(goal['position'], goal['orientation'])
     monitor.wait_for(lambda: monitor.sim_time() > 1.0, 120.0, 'one second of motion')
     version = int(planner_values(monitor).get('settings_version', 0))
-    set_at = monitor.sim_time()
     result = monitor.set_parameters('mppi_planner', {'pose_position_weight': 300.0})[0]
     assert result.successful, result.reason
 
@@ -115,7 +114,9 @@ def test_parameter_change_takes_effect_and_bad_values_are_refused(cell):
         return int(values.get('settings_version', 0)) > version and values
     values = monitor.wait_for(applied, 60.0, 'the new settings in the diagnostics')
     assert float(values['pose_position_weight']) == 300.0
-    assert float(values['settings_applied_at']) - set_at <= 2 * PERIOD + 1e-6
+    # Sim time from the planner accepting the parameter to its first plan with it.
+    delay = float(values['settings_applied_at']) - float(values['settings_accepted_at'])
+    assert 0.0 <= delay <= 2 * PERIOD + 1e-6, f'applied {delay:.3f} s after acceptance'
 
     refused = monitor.set_parameters('mppi_planner', {'pose_position_weight': -1.0})[0]
     assert not refused.successful and refused.reason

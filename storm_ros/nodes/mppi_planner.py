@@ -126,6 +126,7 @@ class MPPIPlannerNode(Node):
         self._plan_stamps = deque(maxlen=200)
         self._last_plan = None
         self._last_markers = -math.inf
+        self._settings_accepted_at = {}
         self._settings_applied_at = {}
         self._stale = False
         self._running = True
@@ -149,10 +150,15 @@ class MPPIPlannerNode(Node):
 
     # Inputs.
     def _on_mppi_settings(self, settings: MPPISettings) -> None:
-        self.worker.update_settings(settings=settings)
+        self._accepted(self.worker.update_settings(settings=settings))
 
     def _on_collision_settings(self, settings: CollisionSettings) -> None:
-        self.worker.update_settings(collision=settings)
+        self._accepted(self.worker.update_settings(collision=settings))
+
+    def _accepted(self, version: int) -> None:
+        """Note the stamp of the latest state (s) when settings ``version`` was accepted."""
+        with self._lock:
+            self._settings_accepted_at[version] = self._last_state_stamp or 0.0
 
     def _on_goal(self, msg: PoseStamped) -> None:
         options = self.options.current
@@ -362,6 +368,7 @@ class MPPIPlannerNode(Node):
             times = np.array(self._compute_times) * 1e3
             unreported, self._unreported_times = self._unreported_times, []
             stamps = np.array(self._plan_stamps)
+            accepted = dict(self._settings_accepted_at)
             applied = dict(self._settings_applied_at)
             q = self._last_q
         status = 'holding (no goal yet)' if goal is None else 'tracking goal'
@@ -379,8 +386,10 @@ class MPPIPlannerNode(Node):
             values['rate_hz'] = f'{(len(stamps) - 1) / (stamps[-1] - stamps[0]):.1f}'
         if plan is not None:
             values.update({f'cost_{name}': f'{value:.4g}' for name, value in plan.costs.items()})
-            values['settings_version'] = str(plan.settings_version)
-            values['settings_applied_at'] = f'{applied.get(plan.settings_version, 0.0):.3f}'
+            version = plan.settings_version
+            values['settings_version'] = str(version)
+            values['settings_accepted_at'] = f'{accepted.get(version, 0.0):.3f}'
+            values['settings_applied_at'] = f'{applied.get(version, 0.0):.3f}'
         values['pose_position_weight'] = str(self.mppi.current.pose_position_weight)
         tracker = self.ball_tracker
         if tracker.stamp is not None:
