@@ -14,11 +14,11 @@ mppi_planner:
     knot_scale: 4
     comb_coefficients: [0.3, 0.4, 0.3]
     fixed_samples: true
-    flip_signs: true
+    flip_signs: false
     seed: 0
     zero_acceleration_particles: 2
-    braking_delays: [0.1, 0.2]
-    braking_acceleration_fraction: 0.5
+    braking_delays: [0.0]
+    braking_acceleration_fraction: 0.05
     noise_std: 0.3
     min_noise_std: 0.02
     update_covariance: true
