@@ -157,7 +157,7 @@ class MPPIController:
         """
         s = self.settings
         deceleration = s.braking_acceleration_fraction * self._acceleration_limit
-        starts = start_times(self.dt)
+        starts = start_times(self.dt64).to(self.device, self.dtype)
         delays = torch.as_tensor(s.braking_delays, dtype=self.dtype, device=self.device)
         coasting = (starts[None] < delays[:, None] - 1e-6).to(self.dtype)
         coast = coasting[..., None] * self.mean
