@@ -89,6 +89,7 @@ class MPPIController:
         self.dt64 = time_steps(settings.horizon, settings.base_dt, settings.uniform_steps,
                                settings.max_dt)
         self.dt = self.dt64.to(self.device, self.dtype)
+        self._step_starts = start_times(self.dt64).to(self.device, self.dtype)
         self._discounts = settings.discount ** torch.arange(
             settings.horizon, dtype=self.dtype, device=self.device)
 
@@ -157,7 +158,7 @@ class MPPIController:
         """
         s = self.settings
         deceleration = s.braking_acceleration_fraction * self._acceleration_limit
-        starts = start_times(self.dt64).to(self.device, self.dtype)
+        starts = self._step_starts
         delays = torch.as_tensor(s.braking_delays, dtype=self.dtype, device=self.device)
         coasting = (starts[None] < delays[:, None] - 1e-6).to(self.dtype)
         coast = coasting[..., None] * self.mean
