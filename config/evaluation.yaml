@@ -85,3 +85,19 @@ ablations:
     rows:
       - {label: squared (Eq 1), parameters: {pose_norm: squared}}
       - {label: linear (released STORM), parameters: {pose_norm: linear}}
+  # Issue 3's stopping options (README "Choices"): coast-then-brake particles,
+  # random noise signs, and the acceleration that Eq 2's stop bound assumes.
+  stopping:
+    goals: hard_poses
+    rows:
+      - {label: defaults, parameters: {}}
+      - {label: flips, parameters: {flip_signs: true}}
+      - {label: brake, parameters: {braking_delays: [0.1, 0.2],
+                                    braking_acceleration_fraction: 0.5}}
+      - {label: both, parameters: {flip_signs: true, braking_delays: [0.1, 0.2],
+                                   braking_acceleration_fraction: 0.5}}
+  stop_acceleration_fraction:
+    goals: hard_poses
+    rows:
+      - {label: default, parameters: {}}
+      - {label: '0.02', parameters: {stop_acceleration_fraction: 0.02}}

@@ -8,6 +8,7 @@ from storm_ros.bag.metrics import MetricSettings, ReachingMetrics
 from storm_ros.bag.reader import read_cell_bag
 from storm_ros.bag.recorder import BagRecorder
 from storm_ros.collision.clearance import Clearance
+from storm_ros.mpc.harness import overshoot
 from storm_ros.mpc.settings import MPPISettings
 from storm_ros.sim.scene import Scene
 
@@ -112,6 +113,7 @@ def test_segment_metrics_match_the_hand_computed_motion(measured, robot):
     assert first.quaternion_error_pct == pytest.approx(0.0, abs=1e-6)
     # Inside 1 mm once the remaining arc is shorter than 1 mm.
     assert first.time_to_reach_s == pytest.approx(MOVE - 1e-3 / (radius * SPEED), abs=0.011)
+    assert first.overshoot_mm == pytest.approx(0.0, abs=1e-9)  # it stops on the goal
     assert first.jerk_rad_s3 == pytest.approx(ACCELERATION_STEP / 0.01)
     assert (first.latency_median_ms, first.self_collision_steps) == (20.0, 0)
     assert first.min_clearance_mm > 0
@@ -120,3 +122,8 @@ def test_segment_metrics_match_the_hand_computed_motion(measured, robot):
     assert math.isnan(second.time_to_reach_s)
     chord = 2 * radius * math.sin(SPEED * MOVE / 2)
     assert second.position_error_mm == pytest.approx(1e3 * chord, rel=1e-6)
+
+
+def test_overshoot_is_the_distance_regained_after_the_closest_approach():
+    assert overshoot([5.0, 3.0, 1.0, 2.5, 0.5, 0.8]) == pytest.approx(1.5)
+    assert overshoot([3.0, 2.0, 2.0, 0.0]) == 0.0

@@ -1,10 +1,14 @@
 """scripts/evaluate reaching, reduced: two poses and one ablation row in a lockstep cell."""
 
 import csv
+import dataclasses
 
 import numpy as np
 from ros_harness import fresh_domain_id
+from storm_ros.data import load_yaml
 from storm_ros.evaluation import reaching
+from storm_ros.mpc.settings import CollisionSettings, MPPISettings
+from storm_ros.settings import updated
 
 PLOTS = ('ee_error.png', 'joint_positions.png', 'joint_velocities.png', 'planner_latency.png')
 
@@ -37,3 +41,15 @@ def test_reduced_evaluation_measures_every_trial_from_the_bag(tmp_path):
     for name in (*PLOTS, 'ablation_particles.png', 'results.md', 'bag/metadata.yaml'):
         assert (out / name).is_file(), name
     assert 'Table 2 analogue' in (out / 'results.md').read_text()
+
+
+def test_every_ablation_row_sets_valid_planner_parameters():
+    # A refused parameter would stop scripts/evaluate at that row, perhaps an hour in.
+    config = load_yaml(reaching.CONFIG)
+    trials = reaching.plan_trials(config, None, list(config['ablations']), None)
+    settings = [MPPISettings.defaults(), CollisionSettings.defaults()]
+    names = [{field.name for field in dataclasses.fields(s)} for s in settings]
+    for trial in trials:
+        assert set(trial.parameters) <= names[0] | names[1], trial
+        for defaults, fields in zip(settings, names):
+            updated(defaults, {k: v for k, v in trial.parameters.items() if k in fields})

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from storm_ros.data import load_yaml
 from storm_ros.mpc.controller import MPPIController
-from storm_ros.mpc.harness import goal_errors, KinematicHarness
+from storm_ros.mpc.harness import goal_errors, KinematicHarness, overshoot
 from storm_ros.mpc.settings import MPPISettings
 from storm_ros.robot.transforms import quat_xyzw_to_matrix
 
@@ -84,18 +84,6 @@ SHORT_HORIZON = {'horizon': 30, 'uniform_steps': 30, 'max_dt': 0.02}
 """30 steps of 0.02 s: 0.6 s, where the stop cost shows (paper section 5.2.4)."""
 
 
-def overshoot(trace, goal_position) -> float:
-    """
-    Largest distance (m) the end effector regains after its closest approach so far.
-
-    In one dimension this is the classic overshoot past the goal. A projection
-    on the start-goal line would also count a curved approach that crosses the
-    goal plane off to the side, though it never came closer and went back.
-    """
-    distance = np.linalg.norm(trace['ee_position'] - goal_position, axis=1)
-    return float((distance - np.minimum.accumulate(distance)).max())
-
-
 def largest_overshoot(robot, settings, offsets) -> float:
     """Return the largest overshoot (m) of 4 s reaches from the ready pose to each offset."""
     overshoots = []
@@ -105,15 +93,17 @@ def largest_overshoot(robot, settings, offsets) -> float:
         start, orientation = harness.ee_pose(robot.ready)
         goal_position = start + np.asarray(offset)
         controller.set_goal(goal_position, orientation)
-        overshoots.append(overshoot(harness.run(4.0).arrays(), goal_position))
+        trace = harness.run(4.0).arrays()
+        overshoots.append(overshoot(np.linalg.norm(trace['ee_position'] - goal_position,
+                                                   axis=1)))
     return max(overshoots)
 
 
 @pytest.mark.xfail(strict=True, reason='issue 3 stays open: at the defaults the largest overshoot '
                    'is 8.7 mm. flip_signs with braking_delays [0.1, 0.2] at 0.5 of the limits '
-                   'pass it (0.76 mm; short horizon 0.45 mm with the stop cost, 6.04 mm without) '
-                   'but make the MuJoCo cell settle worse (Table 2 median 1.28 mm against 0.57 '
-                   'mm), see README')
+                   'pass it here (0.76 mm; short horizon 0.45 mm with the stop cost, 6.04 mm '
+                   'without) but not in the MuJoCo cell: median overshoot 2.3 mm against '
+                   '1.85 mm, final error 1.29 mm against 0.61 mm (docs/results.md)')
 def test_stop_cost_prevents_overshoot(robot):
     defaults = MPPISettings.defaults()
     default_horizon = largest_overshoot(robot, defaults, OVERSHOOT_OFFSETS[:3])

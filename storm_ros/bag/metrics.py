@@ -11,6 +11,8 @@ The arm's motion is the filtered joint state taken once per control period
 - max joint velocity: largest |qd| of any joint (rad/s);
 - time to reach: first time both errors are inside the tolerances and stay
   there for ``hold`` s (s after the goal; NaN if never);
+- overshoot: the largest distance the end effector regains after its closest
+  approach so far (mm; storm_ros.mpc.harness.overshoot, issue 3's stop-cost measure);
 - min clearance between the robot's spheres and the obstacles (mm), steps in
   self-collision (largest sphere penetration > 0) and steps outside the soft
   joint limits (the joint-limit cost's range: paper Tables 3 and 4);
@@ -27,6 +29,7 @@ import numpy as np
 from storm_ros.bag.reader import CellRecord
 from storm_ros.collision.clearance import Clearance
 from storm_ros.mpc.costs.joint_limits import soft_bounds
+from storm_ros.mpc.harness import overshoot
 from storm_ros.mpc.settings import MPPISettings
 from storm_ros.robot.transforms import matrix_to_quat_xyzw, quaternion_error_percent
 import torch
@@ -68,6 +71,7 @@ class SegmentMetrics:
     ee_path_length_m: float
     max_joint_velocity_rad_s: float
     time_to_reach_s: float
+    overshoot_mm: float
     min_clearance_mm: float
     self_collision_steps: int
     joint_limit_steps: int
@@ -129,6 +133,7 @@ class ReachingMetrics:
             ee_path_length_m=float(np.linalg.norm(np.diff(position, axis=0), axis=1).sum()),
             max_joint_velocity_rad_s=float(np.abs(record.velocity[inside]).max()),
             time_to_reach_s=self._time_to_reach(t, position_error, quaternion_error) - goal.time,
+            overshoot_mm=1e3 * overshoot(position_error),
             min_clearance_mm=float(1e3 * self.clearance.obstacles(q).min()),
             self_collision_steps=int(np.sum(self.clearance.self_penetration(q) > 0)),
             joint_limit_steps=int(np.sum(np.any((q < self._soft_lower) |

@@ -42,7 +42,7 @@ TABLE2_COLUMNS = ['position_error_mm', 'quaternion_error_pct', 'joint_path_lengt
                   'ee_path_length_m', 'max_joint_velocity_rad_s']
 ABLATION_COLUMNS = ['position_error_mm', 'quaternion_error_pct', 'jerk_rad_s3',
                     'max_joint_velocity_rad_s', 'self_collision_steps', 'joint_limit_steps',
-                    'time_to_reach_s']
+                    'time_to_reach_s', 'overshoot_mm']
 
 
 @dataclass(frozen=True)
