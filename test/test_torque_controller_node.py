@@ -117,6 +117,11 @@ class LockstepPlanner(Peer):
         self.wait_for(lambda: self.states and self.time >= sim_time - 1e-9, timeout,
                       f'sim time {sim_time}')
 
+    def stamps(self, since: float = -math.inf) -> np.ndarray:
+        """Return the stamps of the states stamped at or after since: (m,) s."""
+        times = np.array([stamp_to_seconds(msg.header.stamp) for msg in self.states])
+        return times[times >= since]
+
     def arrays(self, since: float, field: str = 'position') -> np.ndarray:
         """Return one field (m, n) of the states stamped at or after since (s), in names order."""
         rows = []
@@ -182,8 +187,7 @@ def test_clock_advances_only_when_commanded(cell, robot):
     planner.wait_for(lambda: planner.clock > waiting, 10.0, 'the clock to move')
     planner.spin_for(1.0)
     assert planner.clock == pytest.approx(waiting + PERIOD, abs=1e-9), 'one control period'
-    stamps = [stamp_to_seconds(m.header.stamp) for m in planner.states]
-    assert any(waiting < s < waiting + PERIOD for s in stamps), 'a state every 1 ms step'
+    assert any(waiting < s < waiting + PERIOD for s in planner.stamps()), 'a state every 1 ms step'
     planner.hold_here()
     planner.set_parameter('lockstep_timeout', 0.2)
     planner.run_until(waiting + 0.05)
@@ -240,9 +244,7 @@ def test_follows_a_commanded_trajectory(cell, robot):
     planner.run_until(start + 1.0)
     since = start + 0.1
     measured = planner.arrays(since)
-    stamps = [stamp_to_seconds(m.header.stamp) for m in planner.states
-              if stamp_to_seconds(m.header.stamp) >= since]
-    desired = np.array([reference(t)[0] for t in stamps])
+    desired = np.array([reference(t)[0] for t in planner.stamps(since)])
     assert len(measured) > 100
     assert np.abs(measured - desired).max() < 2e-3
     assert np.abs(measured[-1] - q0)[0] > 0.3, 'the arm moved'
@@ -273,20 +275,26 @@ def test_bad_command_brakes_with_one_log_line(cell, robot, fault):
             msg.joint_names[0] = 'panda_joint9'
 
     planner.corrupt = spoil
-    stop = planner.time
-    planner.run_until(stop + 0.6)
-    velocity = planner.arrays(stop + 0.5, 'velocity')
-    assert np.abs(velocity.mean(axis=0)).max() < 0.02, 'braked to rest'
-    planner.wait_for(lambda: float(planner.diagnostics['sim_time']) > stop + 0.5, 10.0,
-                     'diagnostics')
-    assert planner.diagnostics['watchdog_state'] == 'holding'
-    assert 'invalid command' in planner.diagnostics['watchdog_cause']
-    lines = brake_lines(node)
-    assert len(lines) == before + 1, lines
-    assert ('NaN' if fault == 'nan' else 'panda_joint9') in lines[-1]
-    planner.corrupt = None
-    planner.hold_here()
-    planner.run_until(planner.time + 0.05)
+    try:
+        stop = planner.time
+        planner.run_until(stop + 0.6)
+        # Mean velocity from the positions: on a loaded machine the braking phase may publish
+        # only a few states, and one velocity sample has 0.02 rad/s of noise.
+        times, positions = planner.stamps(stop + 0.3), planner.arrays(stop + 0.3)
+        assert times[-1] - times[0] > 0.1, times
+        speed = np.abs(positions[-1] - positions[0]) / (times[-1] - times[0])
+        assert speed.max() < 0.02, f'braked to rest: {speed.max():.3f} rad/s'
+        planner.wait_for(lambda: float(planner.diagnostics['sim_time']) > stop + 0.5, 10.0,
+                         'diagnostics')
+        assert planner.diagnostics['watchdog_state'] == 'holding'
+        assert 'invalid command' in planner.diagnostics['watchdog_cause']
+        lines = brake_lines(node)
+        assert len(lines) == before + 1, lines
+        assert ('NaN' if fault == 'nan' else 'panda_joint9') in lines[-1]
+    finally:  # the later tests need valid commands again
+        planner.corrupt = None
+        planner.hold_here()
+        planner.run_until(planner.time + 0.05)
     assert planner.diagnostics is not None and node.alive()
 
 
