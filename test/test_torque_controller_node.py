@@ -227,33 +227,38 @@ def test_bad_parameters_are_refused(cell):
 
 def test_follows_a_commanded_trajectory(cell, robot):
     node, planner = cell
-    planner.hold_here()
-    planner.run_until(planner.time + 0.02)
-    start, q0 = planner.time, np.array(planner.states[-1].position)
-    amplitude = np.zeros(robot.dof)
-    amplitude[[0, 3]] = 0.2, -0.15
-    omega = math.pi
+    # A test-process stall longer than the fixture's 0.2 s would start watchdog braking.
+    planner.set_parameter('lockstep_timeout', 60.0)
+    try:
+        planner.hold_here()
+        planner.run_until(planner.time + 0.02)
+        start, q0 = planner.time, np.array(planner.states[-1].position)
+        amplitude = np.zeros(robot.dof)
+        amplitude[[0, 3]] = 0.2, -0.15
+        omega = math.pi
 
-    def reference(t):
-        s = t - start
-        return (q0 + amplitude * (1 - math.cos(omega * s)),
-                amplitude * omega * math.sin(omega * s),
-                amplitude * omega ** 2 * math.cos(omega * s))
+        def reference(t):
+            s = t - start
+            return (q0 + amplitude * (1 - math.cos(omega * s)),
+                    amplitude * omega * math.sin(omega * s),
+                    amplitude * omega ** 2 * math.cos(omega * s))
 
-    planner.reference = reference
-    planner.run_until(start + 1.0)
-    since = start + 0.1
-    measured = planner.arrays(since)
-    desired = np.array([reference(t)[0] for t in planner.stamps(since)])
-    assert len(measured) > 100
-    assert np.abs(measured - desired).max() < 2e-3
-    assert np.abs(measured[-1] - q0)[0] > 0.3, 'the arm moved'
-    planner.wait_for(lambda: planner.diagnostics and float(planner.diagnostics['sim_time'])
-                     > start + 0.5, 10.0, 'diagnostics')
-    assert planner.diagnostics['watchdog_state'] == 'tracking'
-    assert planner.diagnostics['obstacle_contacts'] == '0'
-    assert int(planner.diagnostics['commands_accepted']) > 50
-    planner.hold_here()
+        planner.reference = reference
+        planner.run_until(start + 1.0)
+        since = start + 0.1
+        measured = planner.arrays(since)
+        desired = np.array([reference(t)[0] for t in planner.stamps(since)])
+        assert len(measured) > 100
+        assert np.abs(measured - desired).max() < 2e-3
+        assert np.abs(measured[-1] - q0)[0] > 0.3, 'the arm moved'
+        planner.wait_for(lambda: planner.diagnostics and float(planner.diagnostics['sim_time'])
+                         > start + 0.5, 10.0, 'diagnostics')
+        assert planner.diagnostics['watchdog_state'] == 'tracking'
+        assert planner.diagnostics['obstacle_contacts'] == '0'
+        assert int(planner.diagnostics['commands_accepted']) > 50
+    finally:
+        planner.hold_here()
+        planner.set_parameter('lockstep_timeout', 0.2)
 
 
 def brake_lines(node) -> list[str]:
