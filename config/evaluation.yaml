@@ -92,10 +92,9 @@ ablations:
     rows:
       - {label: defaults, parameters: {}}
       - {label: flips, parameters: {flip_signs: true}}
-      - {label: brake, parameters: {braking_delays: [0.1, 0.2],
-                                    braking_acceleration_fraction: 0.5}}
-      - {label: both, parameters: {flip_signs: true, braking_delays: [0.1, 0.2],
-                                   braking_acceleration_fraction: 0.5}}
+      - {label: brake, parameters: &braking {braking_delays: [0.1, 0.2],
+                                              braking_acceleration_fraction: 0.5}}
+      - {label: both, parameters: {<<: *braking, flip_signs: true}}
   stop_acceleration_fraction:
     goals: hard_poses
     rows:
