@@ -20,6 +20,10 @@ goal_sets:
     file: config/self_collision_targets.yaml
     key: targets
     indices: [0, 1, 2, 3, 4]
+  translations:
+    file: config/overshoot_goals.yaml
+    key: goals
+    indices: [0, 1, 2, 3, 4, 5]
 # Paper Table 2 (real Franka), STORM ("Ours") row: medians over 5 poses.
 paper_table2:
   position_error_mm: 4.822
@@ -100,3 +104,13 @@ ablations:
     rows:
       - {label: default, parameters: {}}
       - {label: '0.02', parameters: {stop_acceleration_fraction: 0.02}}
+  # Paper section 5.2.4 / Fig. 6c on issue 3's overshoot goals: the stop cost on and
+  # off, at the default horizon (1.95 s) and at 30 steps of 0.02 s (0.6 s).
+  stop_cost_translations:
+    goals: translations
+    rows:
+      - {label: stop 100, parameters: {}}
+      - {label: stop 0, parameters: {stop_weight: 0.0}}
+      - {label: 0.6 s stop 100, parameters: &short_horizon {horizon: 30, uniform_steps: 30,
+                                                            max_dt: 0.02}}
+      - {label: 0.6 s stop 0, parameters: {<<: *short_horizon, stop_weight: 0.0}}

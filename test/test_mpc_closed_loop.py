@@ -76,42 +76,38 @@ def test_tool_axis_constraint_keeps_the_tool_vertical(robot):
     assert_within_limits(robot, trace)
 
 
-OVERSHOOT_OFFSETS = [[0.0, 0.35, -0.1], [0.2, -0.25, 0.0], [-0.15, 0.2, 0.15],
-                     [0.15, 0.3, 0.0], [-0.2, -0.2, 0.1], [0.1, 0.0, -0.3]]
-"""Goals of the overshoot test relative to the ready pose's end effector, m."""
+OVERSHOOT_GOALS = load_yaml('config/overshoot_goals.yaml')['goals']
+"""Position-only reaches from the ready pose (also the evaluation's `translations`)."""
 
 SHORT_HORIZON = {'horizon': 30, 'uniform_steps': 30, 'max_dt': 0.02}
 """30 steps of 0.02 s: 0.6 s, where the stop cost shows (paper section 5.2.4)."""
 
 
-def largest_overshoot(robot, settings, offsets) -> float:
-    """Return the largest overshoot (m) of 4 s reaches from the ready pose to each offset."""
+def largest_overshoot(robot, settings, goals) -> float:
+    """Return the largest overshoot (m) of 4 s reaches from the ready pose to each goal."""
     overshoots = []
-    for offset in offsets:
+    for goal in goals:
         controller = MPPIController(robot, settings)
-        harness = KinematicHarness(controller, robot.ready)
-        start, orientation = harness.ee_pose(robot.ready)
-        goal_position = start + np.asarray(offset)
-        controller.set_goal(goal_position, orientation)
-        trace = harness.run(4.0).arrays()
-        overshoots.append(overshoot(np.linalg.norm(trace['ee_position'] - goal_position,
+        controller.set_goal(goal['position'], goal['orientation'])
+        trace = KinematicHarness(controller, robot.ready).run(4.0).arrays()
+        overshoots.append(overshoot(np.linalg.norm(trace['ee_position'] - goal['position'],
                                                    axis=1)))
     return max(overshoots)
 
 
-@pytest.mark.xfail(strict=True, reason='issue 3 stays open: at the defaults the largest overshoot '
-                   'is 8.7 mm. flip_signs with braking_delays [0.1, 0.2] at 0.5 of the limits '
-                   'pass it here (0.76 mm; short horizon 0.45 mm with the stop cost, 6.04 mm '
-                   'without) but not in the MuJoCo cell: median overshoot 2.3 mm against '
-                   '1.85 mm, final error 1.29 mm against 0.61 mm (docs/results.md)')
+@pytest.mark.xfail(strict=True, reason='issue 3 stays open: the stop cost lowers the median '
+                   'overshoot (0.49 against 2.96 mm; 0.6 s horizon 1.66 against 3.19 mm) but the '
+                   'largest stays above 2 mm: 8.71 mm at the defaults, 3.92 mm at 0.6 s. In the '
+                   'MuJoCo cell on the same goals: 0.6 s at most 2.16 mm (8.98 mm without), the '
+                   'default horizon up to 7.54 mm (docs/results.md)')
 def test_stop_cost_prevents_overshoot(robot):
     defaults = MPPISettings.defaults()
-    default_horizon = largest_overshoot(robot, defaults, OVERSHOOT_OFFSETS[:3])
+    default_horizon = largest_overshoot(robot, defaults, OVERSHOOT_GOALS[:3])
     assert default_horizon < 2e-3, f'overshoot {default_horizon * 1e3:.2f} mm'
     short = dataclasses.replace(defaults, **SHORT_HORIZON)
-    with_stop = largest_overshoot(robot, short, OVERSHOOT_OFFSETS)
+    with_stop = largest_overshoot(robot, short, OVERSHOOT_GOALS)
     without_stop = largest_overshoot(robot, dataclasses.replace(short, stop_weight=0.0),
-                                     OVERSHOOT_OFFSETS)
+                                     OVERSHOOT_GOALS)
     assert with_stop < 2e-3, (f'short horizon: overshoot with the stop cost '
                               f'{with_stop * 1e3:.2f} mm')
     assert without_stop > 2e-3, (f'short horizon: overshoot without the stop cost '
