@@ -79,8 +79,11 @@ def test_tool_axis_constraint_keeps_the_tool_vertical(robot):
 OVERSHOOT_GOALS = load_yaml('config/overshoot_goals.yaml')['goals']
 """Position-only reaches from the ready pose (also the evaluation's `translations`)."""
 
-SHORT_HORIZON = {'horizon': 30, 'uniform_steps': 30, 'max_dt': 0.02}
-"""30 steps of 0.02 s: 0.6 s, where the stop cost shows (paper section 5.2.4)."""
+SHORT_HORIZON = next(
+    row['parameters'] for row in
+    load_yaml('config/evaluation.yaml')['ablations']['stop_cost_translations']['rows']
+    if row['label'] == '0.6 s stop 100')
+"""30 steps of 0.02 s: 0.6 s, where the stop cost shows (paper section 5.2.4); the cell's row."""
 
 
 def largest_overshoot(robot, settings, goals) -> float:
