@@ -105,7 +105,8 @@ ablations:
       - {label: default, parameters: {}}
       - {label: '0.02', parameters: {stop_acceleration_fraction: 0.02}}
   # Paper section 5.2.4 / Fig. 6c on issue 3's overshoot goals: the stop cost on and
-  # off, at the default horizon (1.95 s) and at 30 steps of 0.02 s (0.6 s).
+  # off, at the default horizon (1.95 s) and at 30 steps of 0.02 s (0.6 s), there
+  # also with the paper's costs and sampler alone.
   stop_cost_translations:
     goals: translations
     rows:
@@ -114,3 +115,8 @@ ablations:
       - {label: 0.6 s stop 100, parameters: &short_horizon {horizon: 30, uniform_steps: 30,
                                                             max_dt: 0.02}}
       - {label: 0.6 s stop 0, parameters: {<<: *short_horizon, stop_weight: 0.0}}
+      # The paper's costs and sampler: no velocity damping, and no braking particle
+      # (its delay outlasts the horizon, so it is the mean).
+      - {label: 0.6 s paper stop 100, parameters: &paper_short {
+          <<: *short_horizon, velocity_weight: 0.0, braking_delays: [10.0]}}
+      - {label: 0.6 s paper stop 0, parameters: {<<: *paper_short, stop_weight: 0.0}}

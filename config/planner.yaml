@@ -18,7 +18,7 @@ mppi_planner:
     seed: 0
     zero_acceleration_particles: 2
     braking_delays: [0.0]
-    braking_acceleration_fraction: 0.05
+    braking_acceleration_fraction: 0.5
     noise_std: 0.3
     min_noise_std: 0.02
     update_covariance: true
@@ -35,7 +35,7 @@ mppi_planner:
     pose_norm: linear
     stop_weight: 100.0
     stop_acceleration_fraction: 0.05
-    velocity_weight: 1.0
+    velocity_weight: 5.0
     joint_limit_weight: 100.0
     joint_limit_margin: 0.1
     manipulability_weight: 10.0
