@@ -106,6 +106,21 @@ class LockstepPlanner(Peer):
         self.reference = lambda t: (q0 + speed * (t - start), speed, np.zeros(len(q0)))
         self.run_until(start + seconds)
 
+    def wait_for_standstill(self, quiet: float = 0.5, timeout: float = 30.0) -> float:
+        """
+        Spin until /clock has not moved for ``quiet`` s of wall time; return it (s).
+
+        /clock is reliable, so its newest value always arrives; the best-effort
+        joint states may lag behind it or lose their last stamps.
+        """
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            seen = self.clock
+            self.spin_for(quiet)
+            if seen is not None and self.clock == seen:
+                return seen
+        raise TimeoutError(f'the clock did not stand still within {timeout} s')
+
     def hold_here(self) -> None:
         """Command holding the newest measured position from now on."""
         q = np.array(self.states[-1].position)
@@ -176,8 +191,7 @@ def test_clock_advances_only_when_commanded(cell, robot):
     planner.hold_here()  # an accepted command ends any planner-absent phase
     planner.run_until(planner.time + 0.05)
     planner.reference = None
-    planner.spin_for(0.5)
-    waiting = planner.clock
+    waiting = planner.wait_for_standstill()
     planner.spin_for(1.0)
     assert planner.clock == waiting, 'no command: time stands still'
     assert round(waiting / PERIOD) == pytest.approx(waiting / PERIOD, abs=1e-6), 'at a tick'
@@ -207,8 +221,7 @@ def test_a_silent_planner_stops_blocking_the_clock_until_it_commands_again(cell)
     planner.hold_here()
     planner.run_until(planner.time + 0.05)
     planner.reference = None
-    planner.spin_for(0.5)
-    stopped = planner.clock
+    stopped = planner.wait_for_standstill()
     planner.spin_for(0.5)
     assert planner.clock == stopped, 'commanding again brings lockstep back'
     planner.hold_here()
@@ -309,8 +322,9 @@ def test_reset_service_puts_the_arm_back(cell, robot):
     assert np.abs(np.array(planner.states[-1].position) - robot.ready).max() > 0.1
     planner.reference = None
     planner.set_parameter('lockstep_timeout', 60.0)
-    planner.spin_for(0.5)
-    before = planner.time
+    # The tick the cell waits at: from /clock, since the newest received joint state may
+    # be older (best effort), and a late pre-reset state would then pass for the reset's.
+    before = planner.wait_for_standstill()
     future = planner.reset_client.call_async(Trigger.Request())
     planner.wait_for(future.done, 15.0, 'reset')
     assert future.result().success, future.result().message
