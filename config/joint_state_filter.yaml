@@ -12,5 +12,9 @@ joint_state_filter:
     velocity_coefficient: 0.1
     # A joint measured this far from the prediction (rad) resets the filter.
     reset_threshold: 0.2
-    # Commands older than this (s) stop driving the prediction (10 control periods).
-    command_timeout: 0.1
+    # Commands stamped longer ago than this (s) stop driving the prediction: the
+    # torque controller's usable trajectory (controller.trajectory_timeout).
+    command_timeout: 0.3
+    # Publish the first filtered state of every control period (s): the planner and the
+    # point-cloud filter read 100 Hz instead of the 1 kHz measurements.
+    publish_period: 0.01

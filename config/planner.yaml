@@ -28,6 +28,12 @@ mppi_planner:
     discount: 0.98
     mean_step_size: 0.9
     reset_on_new_goal: false
+    # Delay compensation (the node's delay_compensation): plan from the state the sent
+    # trajectories command for the plan's start, so a new plan takes over without a jump;
+    # the measured one moved on by the delay feeds each switch-over's tracking error back
+    # 0.1 s late, which in the cell grew into oscillation (docs/realtime.md). A measured
+    # state this far (rad) from the commanded one (a collision, a push) re-anchors on it.
+    start_tolerance: 0.02
     pose_position_weight: 150.0
     pose_orientation_weight: 20.0
     position_axis_weights: [1.0, 1.0, 1.0]
@@ -73,3 +79,6 @@ mppi_planner:
     ball_measurement_noise: 0.002
     ball_acceleration_noise: 0.5
     ball_gate: 0.03
+    # Plan for the moment the command takes effect: 'auto' (the 90th percentile of the
+    # recent state-to-command latencies, 0 in lockstep), 'off', or seconds.
+    delay_compensation: auto

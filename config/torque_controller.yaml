@@ -12,6 +12,9 @@ torque_controller:
     lockstep_timeout: 5.0
     # ... and for the very first command, while the planner process starts up.
     lockstep_startup_timeout: 120.0
+    # Lockstep: a command reaches the controller this long after it came in (s, whole
+    # 1 ms steps), so a slow planner's effect is reproduced on any machine; 0: none.
+    lockstep_latency: 0.0
     # stream: clouds at camera_rate (Hz of sim time, best effort); latched: one cloud
     # after start-up and each reset, transient-local (static scenes); disabled.
     camera_mode: stream
@@ -27,10 +30,11 @@ torque_controller:
       # [50, 50, 50, 20, 20, 20, 10] leaves joint 4 at damping ratio 0.4, the wrist at 2).
       kp: [600.0, 600.0, 600.0, 600.0, 250.0, 150.0, 50.0]
       kd: [40.0, 60.0, 50.0, 50.0, 12.0, 10.0, 5.0]
-      # Watchdog: brake when the newest valid command is older than command_timeout (s);
-      # the brake decelerates all joints together at most brake_deceleration x their
-      # acceleration limits (0.5 keeps the measured peak below 0.7 x the limits).
-      command_timeout: 0.05
+      # Watchdog: brake when the time runs trajectory_timeout (s) past the stamp of the held
+      # trajectory (the state it was planned from) with no newer one; the brake decelerates
+      # all joints together at most brake_deceleration x their acceleration limits (0.5
+      # keeps the measured peak below 0.7 x the limits).
+      trajectory_timeout: 0.3
       brake_deceleration: 0.5
     sim:
       scene_file: config/scene.yaml

@@ -61,7 +61,7 @@ def diagnostics_values(messages: list, node_name: str) -> dict:
 def joint_filter(robot):
     """Start joint_state_filter and a peer with its topics; yield (process, peer, outputs)."""
     domain = fresh_domain_id()
-    process = NodeProcess('joint_state_filter', domain)
+    process = NodeProcess('joint_state_filter', domain, parameters={'publish_period': 0.0})
     peer = Peer(domain)
     peer.states = peer.node.create_publisher(JointState, '/joint_states', SENSOR)
     peer.commands = peer.node.create_publisher(JointTrajectory, '/storm/command', RELIABLE)
@@ -213,6 +213,24 @@ def test_coefficients_are_live_tunable(robot, joint_filter):
     np.testing.assert_allclose(out.velocity, velocity)
 
 
+def test_publish_period_passes_one_state_per_control_period(robot, joint_filter):
+    _, peer, outputs = joint_filter
+    client = AsyncParameterClient(peer.node, 'joint_state_filter')
+    assert client.wait_for_services(TIMEOUT)
+    period = JointStateFilterSettings.defaults().publish_period
+    future = client.set_parameters([Parameter('publish_period', Parameter.Type.DOUBLE, period)])
+    peer.wait_for(future.done, TIMEOUT, 'parameter answer')
+    assert future.result().results[0].successful
+    seen = len(outputs.messages)
+    q = robot.ready
+    for ms in range(70, 100):  # 1 kHz input over three control periods
+        peer.states.publish(reversed_state(robot, ms, q, np.zeros(robot.dof)))
+        peer.spin_for(0.01)
+    peer.spin_for(QUIET)
+    periods = [round(m.header.stamp.nanosec * 1e-9 // period) for m in outputs.messages[seen:]]
+    assert 1 <= len(periods) <= 3 and len(set(periods)) == len(periods), 'one per period'
+
+
 # pointcloud_filter -------------------------------------------------------------------------
 
 
@@ -253,10 +271,18 @@ def spheres_at(robot, q):
     return centers, robot.spheres.radius
 
 
-def test_static_scene_is_masked_latched_and_kept_on_bad_clouds(robot, cloud_filter):
+def test_static_scene_is_masked_latched_and_the_camera_let_go(robot, cloud_filter):
     process, peer = cloud_filter
     frame = load_camera_settings().frame_id
     points = synthetic_frame(robot, robot.ready, 0.01)
+    bad = xyz_to_cloud(points, frame, stamp(900))
+    bad.fields = [PointField(name=name, offset=4 * i, datatype=PointField.FLOAT64, count=1)
+                  for i, name in enumerate('xyz')]
+    peer.clouds.publish(bad)
+    peer.clouds.publish(xyz_to_cloud(points, 'elsewhere', stamp(901)))
+    peer.wait_for(lambda: log_lines(process, 'cloud fields: ') == 1
+                  and log_lines(process, 'cloud frame: ') == 1, TIMEOUT, 'cloud fault logs')
+    assert process.alive()
     cloud = xyz_to_cloud(points, frame, stamp(1000))
     peer.clouds.publish(cloud)
     peer.spin_for(QUIET)
@@ -287,14 +313,8 @@ def test_static_scene_is_masked_latched_and_kept_on_bad_clouds(robot, cloud_filt
     distance = np.linalg.norm(robot_points[:, None] - centers[None], axis=-1) - radius
     assert np.percentile(distance.min(axis=1), 99) < 0.07  # on the body, near its spheres
 
-    bad = xyz_to_cloud(points, frame, stamp(1100))
-    bad.fields = [PointField(name=name, offset=4 * i, datatype=PointField.FLOAT64, count=1)
-                  for i, name in enumerate('xyz')]
-    peer.clouds.publish(bad)
-    peer.clouds.publish(xyz_to_cloud(points, 'elsewhere', stamp(1101)))
-    peer.wait_for(lambda: log_lines(process, 'cloud fields: ') == 1
-                  and log_lines(process, 'cloud frame: ') == 1, TIMEOUT, 'cloud fault logs')
-    assert process.alive()
+    peer.wait_for(lambda: peer.clouds.get_subscription_count() == 0, TIMEOUT,
+                  'the camera subscriptions to end once the static scene is kept')
     assert late_scene(peer).header.stamp == stamp(1000)
     assert len(peer.scenes.messages) == 1
 
@@ -310,6 +330,8 @@ def test_streaming_mode_set_live_gives_a_scene_per_frame(robot, cloud_filter):
     future = client.set_parameters([Parameter('mode', Parameter.Type.STRING, 'streaming')])
     peer.wait_for(future.done, TIMEOUT, 'parameter answer')
     assert future.result().results[0].successful
+    peer.wait_for(lambda: peer.clouds.get_subscription_count() > 0, TIMEOUT,
+                  'the camera subscribed again')
     frame = load_camera_settings().frame_id
     moved = robot.ready + np.array([0.6, 0.0, 0.0, 0.3, 0.0, 0.0, 0.0])
     for ms in (2000, 2100):

@@ -44,3 +44,16 @@ def test_settings_reach_the_worker_before_its_next_step(robot, worker):
     plan = worker.receive(TIMEOUT)
     assert plan.settings_version == version
     assert plan.mean_q.shape == (20, robot.dof)
+
+
+def test_a_delayed_request_plans_from_the_commanded_state_then(robot, worker):
+    zeros = np.zeros(robot.dof)
+    assert worker.request(4.0, robot.ready, zeros, zeros) is not None
+    executing = worker.receive(TIMEOUT)
+    assert worker.request(4.01, robot.ready, zeros, zeros, delay=0.05) is not None
+    plan = worker.receive(TIMEOUT)
+    assert plan.state_stamp == 4.01 and plan.time == pytest.approx(4.06)
+    q, qd, _ = executing.command(4.0).desired(4.06)
+    np.testing.assert_allclose(plan.q, q, atol=1e-6)
+    np.testing.assert_allclose(plan.qd, qd, atol=1e-6)
+    assert np.abs(plan.qd).max() > 1e-3, 'the executed trajectory moves the start'

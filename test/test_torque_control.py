@@ -95,7 +95,7 @@ def ramp_to_speed(robot, speed=1.0, acceleration=4.0):
 
 
 def test_watchdog_brakes_within_limits_and_holds(robot):
-    cell = make_cell(robot)
+    cell = make_cell(robot, trajectory_timeout=0.05)  # one-point commands: 50 ms extrapolated
     stop = 0.4
     start_torque = cell.simulator.torque.copy()
     positions, velocities, torques = run(cell, 1.2, ramp_to_speed(robot), until=stop)
@@ -118,7 +118,7 @@ def test_watchdog_brakes_within_limits_and_holds(robot):
     period, timestep = cell.steps_per_tick * cell.simulator.timestep, cell.simulator.timestep
     last_command = stop - period
     assert cell.log[1][0] == pytest.approx(
-        last_command + cell.controller.settings.command_timeout + timestep, abs=1e-9)
+        last_command + cell.controller.settings.trajectory_timeout + timestep, abs=1e-9)
 
 
 def test_invalid_command_brakes_once_and_next_valid_resumes(robot):
@@ -143,10 +143,11 @@ def test_invalid_command_brakes_once_and_next_valid_resumes(robot):
 
 def test_stale_commands_are_ignored(robot):
     cell = make_cell(robot)
-    run(cell, 0.1)
+    run(cell, 0.4)
     q = robot.ready
     zero = np.zeros(robot.dof)
-    assert cell.submit(JointCommand(cell.time - 0.06, q, zero, zero)) == STALE
+    expired = cell.time - cell.controller.settings.trajectory_timeout - 0.001
+    assert cell.submit(JointCommand(expired, q, zero, zero)) == STALE
     assert cell.submit(JointCommand(cell.time, q, zero, zero)) == ACCEPTED
     assert cell.submit(JointCommand(cell.time - 0.001, q, zero, zero)) == STALE
     before = cell.time

@@ -6,13 +6,17 @@ between two goals, and for each particle count (set live with a parameter
 client, as ``ros2 param set`` would) measures over a window of sim time: the
 rate of commands the controller receives, the latency from the state stamp to
 the command's arrival at the controller (median / p95), and the worker's
-compute time. Prints the largest particle count that sustains the control rate.
+compute time; and the CPU share of every process over the window (the
+planner's worker process apart from the rest, the plumbing). Prints the
+largest particle count that sustains the control rate.
 """
 
+import os
 import random
 import time
 
 import numpy as np
+from storm_ros.bench.cpu import CpuWindow
 from storm_ros.bench.timing import machine
 from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor
@@ -42,14 +46,19 @@ def run(args) -> None:
     sustained = None
     try:
         monitor.wait_until_ready(timeout=240.0, cell=cell)
+        cpu = CpuWindow({**{name: p.process.pid for name, p in cell.processes.items()},
+                         'benchmark monitor': os.getpid()}, with_children=['mppi_planner'])
         for index, count in enumerate(args.particles):
             result = monitor.set_parameters('mppi_planner', {'num_particles': count})[0]
             assert result.successful, f'num_particles {count} refused: {result.reason}'
             goal = goals[index % len(goals)]
             monitor.send_goal(goal['position'], goal['orientation'])
             start = monitor.sim_time() + 1.0
+            monitor.wait_for(lambda: monitor.sim_time() >= start, 60.0, 'the window start')
+            cpu.start()
             monitor.wait_for(lambda: monitor.sim_time() >= start + args.window,
                              60.0 + 10 * args.window, 'the measuring window')
+            shares = cpu.shares()
             stamps = np.array([t for t, _ in monitor.commands()
                                if start <= t <= start + args.window])
             rate = (len(stamps) - 1) / (stamps[-1] - stamps[0]) if len(stamps) > 1 else 0.0
@@ -61,7 +70,12 @@ def run(args) -> None:
                   f'p95 {controller.get("command_latency_p95_ms", "n/a")} ms  worker step '
                   f'median {planner.get("latency_median_ms", "n/a")} ms '
                   f'p95 {planner.get("latency_p95_ms", "n/a")} ms  real-time factor '
-                  f'{controller.get("real_time_factor", "n/a")}', flush=True)
+                  f'{controller.get("real_time_factor", "n/a")}  start delay '
+                  f'{planner.get("start_delay_ms", "n/a")} ms', flush=True)
+            plumbing = sum(v for k, v in shares.items() if k != 'mppi_planner child')
+            print('    CPU % of one core: ' + ', '.join(
+                f'{name} {100 * share:.0f}' for name, share in shares.items())
+                + f'; all but the worker {100 * plumbing:.0f}', flush=True)
             if rate >= 0.98 / period:
                 sustained = count
         print(f'largest particle count sustaining {1 / period:.0f} Hz: {sustained}')

@@ -3,18 +3,23 @@ The 1 kHz joint torque law of the paper (Eq 8) behind a command watchdog.
 
 tau = M(q) qdd_d + C(q, qd) qd + g(q) + Kp (q_d - q) + Kd (qd_d - qd), then
 limited to the torque rate (effort_rate, Nm/s) and the torque (effort, Nm) of
-the joint limits. The desired (q_d, qd_d, qdd_d) come from the latest valid
-planner command, integrated forward at constant acceleration, or from a brake:
+the joint limits. The desired (q_d, qd_d, qdd_d) come from the held planner
+trajectory, sampled by time (as ros2_control's joint_trajectory_controller
+does), or from a brake:
 
-- tracking: a valid command is held and integrated;
-- braking: no valid command for ``command_timeout`` (s, by command stamp), or
-  an invalid one (non-finite, out of limits): decelerate from the current
-  desired state to rest within ``brake_deceleration`` x the acceleration limits;
+- tracking: a valid trajectory is held and sampled at the current time; a
+  newer one takes over at its first point (at once if that is due already;
+  accepted ones wait in ``pending`` until then, so a planner that stamps its
+  plans for later still drives the arm);
+- braking: the time ran past the held trajectory's usable end (its stamp +
+  ``trajectory_timeout``), or an invalid command arrived: decelerate from the
+  current desired state to rest within ``brake_deceleration`` x the
+  acceleration limits;
 - holding: at rest after braking, after a reset or before the first command.
 
-The next valid command (stamped no later than ``command_timeout`` ago) resumes
-tracking. ``on_transition(state, message)`` is called once per change of state
-or of the kind of cause (timeout, invalid command, reset), never per tick.
+The next valid trajectory resumes tracking. ``on_transition(state, message)``
+is called once per change of state or of the kind of cause (timeout, invalid
+command, reset), never per tick.
 """
 
 from dataclasses import dataclass
@@ -36,8 +41,8 @@ class ControllerSettings:
 
     kp: list[float] = setting('position gains Kp per joint (Nm/rad)', 0.0, 10000.0)
     kd: list[float] = setting('velocity gains Kd per joint (Nm s/rad)', 0.0, 1000.0)
-    command_timeout: float = setting('brake when the newest valid command is older than this '
-                                     '(s of command stamp time)', 0.001, 10.0)
+    trajectory_timeout: float = setting('brake when the time is this far past the stamp of the '
+                                        'held trajectory, its usable end (s)', 0.001, 10.0)
     brake_deceleration: float = setting('deceleration of the brake as a fraction of the joint '
                                         'acceleration limits', 0.01, 1.0)
 
@@ -69,53 +74,63 @@ class TorqueController:
         """Hold position (n,) rad from time (s) on; torque (n,) Nm is the one applied now."""
         self.state, self.cause, self._kind = HOLDING, 'reset', 'reset'
         self.command: JointCommand | None = None
+        self.pending: list[JointCommand] = []  # accepted, first point not yet due, oldest first
         self.reference = BrakingReference(time, position, np.zeros(len(position)), 1.0)
         self.torque = np.clip(torque, -self.limits.effort, self.limits.effort)
         self.stale_before = time
 
     def limit_violation(self, command: JointCommand) -> str | None:
-        """Return why the command lies outside the joint limits, or None."""
+        """Return why a point due before the command's usable end leaves the limits, or None."""
         limits = self.limits
-        if not limits.within_position(command.position):
+        usable = command.times <= self.usable_end(command) + TIME_TOLERANCE
+        usable[0] = True
+        position, velocity = command.position[usable], command.velocity[usable]
+        if not np.all(limits.within_position(position)):
             return 'positions outside the joint limits'
-        if np.any(np.abs(command.velocity) > limits.velocity):
+        if np.any(np.abs(velocity) > limits.velocity):
             return 'velocities above the joint velocity limits'
-        if np.any(np.abs(command.acceleration) > limits.acceleration):
+        if np.any(np.abs(command.acceleration[usable]) > limits.acceleration):
             return 'accelerations above the joint acceleration limits'
         return None
+
+    def usable_end(self, command: JointCommand) -> float:
+        """Return the time (s) after which the command no longer drives the arm."""
+        return command.stamp + self.settings.trajectory_timeout
 
     def submit(self, time: float, command: JointCommand) -> str:
         """
         Take a command received at time (s); return ACCEPTED, STALE or REJECTED.
 
-        Commands stamped before the held one, before the last reset, or longer
-        than ``command_timeout`` before time are stale and ignored; one outside
-        the joint limits is rejected (see ``reject``); else it is held from now on.
+        Commands stamped before the newest held one or before the last reset,
+        or past their usable end at time, are stale and ignored; one with a
+        usable point outside the joint limits is rejected (see ``reject``).
+        Else it takes over at its first point: now if that is due, otherwise
+        when it is (``pending`` until then).
         """
-        held = self.command
+        newest = self.pending[-1] if self.pending else self.command
         if (command.stamp < self.stale_before - TIME_TOLERANCE
-                or (held is not None and command.stamp < held.stamp)
+                or (newest is not None and command.stamp < newest.stamp)
                 or self._expired(time, command)):
             return STALE
         violation = self.limit_violation(command)
         if violation is not None:
             self.reject(time, violation)
             return REJECTED
-        self.command = command
-        if self.state != TRACKING:
-            self._transition(TRACKING, 'command', f'command stamped {command.stamp:.3f} s')
+        self.pending.append(command)
+        self._take_over(time)
         return ACCEPTED
 
     def reject(self, time: float, reason: str) -> None:
-        """Brake because an invalid command arrived at time (s); drop the held command."""
+        """Brake because an invalid command arrived at time (s); drop the held commands."""
         self._brake(time, 'invalid', f'invalid command: {reason}')
-        self.command = None
+        self.command, self.pending = None, []
 
     def desired(self, time: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Return the desired position, velocity, acceleration (n,) at time (s), watchdog first."""
+        self._take_over(time)
         if self.state == TRACKING and self._expired(time, self.command):
-            self._brake(time, 'timeout',
-                        f'command timeout: none for {self.settings.command_timeout:.3f} s')
+            self._brake(time, 'timeout', f'trajectory timeout: none newer for '
+                        f'{self.settings.trajectory_timeout:.3f} s')
         if self.state == BRAKING and self.reference.stopped(time):
             self.state = HOLDING
             self._notify('at rest')
@@ -139,7 +154,20 @@ class TorqueController:
         return tau
 
     def _expired(self, time: float, command: JointCommand) -> bool:
-        return time - command.stamp > self.settings.command_timeout + TIME_TOLERANCE
+        return time > self.usable_end(command) + TIME_TOLERANCE
+
+    def _take_over(self, time: float) -> None:
+        """Hold the newest pending command whose first point is due; drop the older ones."""
+        due = [i for i, c in enumerate(self.pending) if c.start <= time + TIME_TOLERANCE]
+        if not due:
+            return
+        command = self.pending[due[-1]]
+        del self.pending[:due[-1] + 1]
+        if self._expired(time, command):
+            return
+        self.command = command
+        if self.state != TRACKING:
+            self._transition(TRACKING, 'command', f'command stamped {command.stamp:.3f} s')
 
     def _brake(self, time: float, kind: str, cause: str) -> None:
         if self.state == TRACKING:

@@ -13,33 +13,89 @@ import numpy as np
 @dataclass(frozen=True)
 class JointCommand:
     """
-    Desired joint state at ``stamp`` (s): position, velocity, acceleration (n,) each.
+    A joint trajectory received at ``stamp`` (s): P points, each (q, qd, qdd).
 
-    Held constant in acceleration from its stamp on (paper section 2.1): the
-    desired state at t is q0 + qd0 dt + qdd0 dt^2 / 2, qd0 + qdd0 dt, qdd0 with
-    dt = t - stamp.
+    stamp: the header stamp, the time of the state the trajectory was planned
+    from; times (P,) s: when each point is due (strictly increasing, at or
+    after stamp; default one point at stamp); position, velocity,
+    acceleration: (P, n), or (n,) for one point. Sampled at constant
+    acceleration within a segment, as the planner integrates its steps: the
+    desired state at t is q_i + qd_i dt + qdd_i dt^2 / 2, qd_i + qdd_i dt,
+    qdd_i with i the last point due at or before t and dt = t - times[i]
+    (before the first point, from the first; past the last, from the last).
     """
 
     stamp: float
     position: np.ndarray
     velocity: np.ndarray
     acceleration: np.ndarray
+    times: np.ndarray | None = None
 
     def __post_init__(self):
-        """Raise ValueError for non-finite values or arrays of different shapes."""
-        shape = np.shape(self.position)
-        if len(shape) != 1 or any(np.shape(v) != shape
-                                  for v in (self.velocity, self.acceleration)):
-            raise ValueError('position, velocity and acceleration need one value per joint')
-        for name in ('stamp', 'position', 'velocity', 'acceleration'):
-            if not np.all(np.isfinite(getattr(self, name))):
+        """Raise ValueError for non-finite values, mismatched shapes or unordered times."""
+        arrays = [np.atleast_2d(np.asarray(getattr(self, name), float))
+                  for name in ('position', 'velocity', 'acceleration')]
+        times = np.atleast_1d(np.asarray(self.stamp if self.times is None else self.times,
+                                         float))
+        shape = arrays[0].shape
+        if len(shape) != 2 or shape[0] == 0 or any(a.shape != shape for a in arrays):
+            raise ValueError('position, velocity and acceleration need one value per joint '
+                             'and point')
+        if times.shape != (shape[0],):
+            raise ValueError(f'{times.size} point times for {shape[0]} points')
+        for name, values in (('stamp', self.stamp), ('times', times), ('position', arrays[0]),
+                             ('velocity', arrays[1]), ('acceleration', arrays[2])):
+            if not np.all(np.isfinite(values)):
                 raise ValueError(f'{name} has NaN or infinite values')
+        if np.any(np.diff(times) <= 0):
+            raise ValueError('point times are not strictly increasing')
+        if times[0] < self.stamp - 1e-9:
+            raise ValueError('a point is due before the stamp')
+        for name, value in zip(('position', 'velocity', 'acceleration', 'times'),
+                               (*arrays, times)):
+            object.__setattr__(self, name, value)
+
+    @property
+    def start(self) -> float:
+        """Return when the first point is due (s)."""
+        return float(self.times[0])
 
     def desired(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Return the desired position, velocity, acceleration (n,) each at time t (s)."""
-        dt = t - self.stamp
-        return (self.position + dt * self.velocity + 0.5 * dt * dt * self.acceleration,
-                self.velocity + dt * self.acceleration, self.acceleration)
+        i = max(int(np.searchsorted(self.times, t + 1e-9, side='right')) - 1, 0)
+        dt = t - self.times[i]
+        qdd = self.acceleration[i]
+        return (self.position[i] + dt * self.velocity[i] + 0.5 * dt * dt * qdd,
+                self.velocity[i] + dt * qdd, qdd)
+
+
+def followed(commands, t: float) -> JointCommand:
+    """
+    Return the command that drives the arm at t (s) among ``commands`` (in order accepted).
+
+    The newest whose first point is due, as the torque controller takes them
+    over; before any is due, the oldest.
+    """
+    due = [c for c in commands if c.start <= t + 1e-9]
+    return due[-1] if due else commands[0]
+
+
+def integrate_followed(commands, position, velocity, t0: float, t1: float):
+    """
+    Return (q, qd) (n,) at t1 from (position, velocity) at t0 <= t1 (s) under ``commands``.
+
+    commands: JointCommands in the order they were accepted; at every instant
+    the ``followed`` one's acceleration is applied to the given start state,
+    constant between knots.
+    """
+    knots = {t for c in commands for t in (c.start, *c.times) if t0 < t < t1}
+    edges = [t0, *sorted(knots), t1]
+    q, qd = np.array(position, float), np.array(velocity, float)
+    for a, b in zip(edges[:-1], edges[1:]):
+        qdd = followed(commands, a).desired(a)[2]
+        dt = b - a
+        q, qd = q + dt * qd + 0.5 * dt * dt * qdd, qd + dt * qdd
+    return q, qd
 
 
 class BrakingReference:

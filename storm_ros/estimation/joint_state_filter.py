@@ -33,6 +33,9 @@ class JointStateFilterSettings:
     command_timeout: float = setting(
         'a command older than this (against the measurement stamp) no longer drives the '
         'prediction (s)', 0.0, 10.0)
+    publish_period: float = setting(
+        'publish the first filtered state of each period of stamp time (s; 0: every one)',
+        0.0, 1.0)
 
     @classmethod
     def defaults(cls) -> 'JointStateFilterSettings':

@@ -11,6 +11,7 @@ first acceleration, applied from the state the step planned from.
 from dataclasses import dataclass
 
 import numpy as np
+from storm_ros.control.reference import JointCommand
 from storm_ros.mpc.costs.stack import CollisionTerm, CostStack
 from storm_ros.mpc.rollout import integrate, Rollout
 from storm_ros.mpc.sampling import NoiseSampler
@@ -56,6 +57,26 @@ class Plan:
     best_ee_positions: np.ndarray
     costs: dict[str, float]
     total_cost: float
+
+    def command(self, stamp: float) -> JointCommand:
+        """
+        Return the plan as the trajectory the torque controller follows.
+
+        stamp: the time (s) of the state the plan came from (<= ``time``).
+        Point 0 is (q, qd) at ``time``, point k the mean state at the end of
+        step k, each with the acceleration of the step that starts there (the
+        last one's repeated). The positions are integrated at constant
+        acceleration, as the controller samples them: the rollout's
+        semi-implicit Euler puts each knot a further qdd dt^2 / 2 along
+        (velocities agree), which would leave a step at every knot.
+        """
+        times = self.time + np.concatenate([[0.0], self.step_times])
+        dt = np.diff(times)[:, None]
+        velocity = np.vstack([self.qd, self.mean_qd])
+        acceleration = np.vstack([self.mean_qdd, self.mean_qdd[-1:]])
+        moves = (velocity[:-1] + 0.5 * acceleration[:-1] * dt) * dt
+        position = self.q + np.vstack([np.zeros_like(self.q), np.cumsum(moves, axis=0)])
+        return JointCommand(stamp, position, velocity, acceleration, times)
 
 
 class MPPIController:

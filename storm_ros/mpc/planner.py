@@ -9,11 +9,21 @@ the latest ball estimate (base frame) on to the state's stamp at constant
 velocity and expresses it in the tray frame of the state, the start of the
 ball rollouts (storm_ros.mpc.costs.ball); an estimate older than
 ``ball_timeout`` pauses the ball term.
+
+Delay compensation (released STORM's ``predict_next_state``): asked to plan
+for ``delay`` s after the state's stamp, the step starts from the state that
+the trajectories being executed (its own recent plans, each taking over at
+its first point, as the torque controller follows them) command for that
+moment, so the new plan takes over without a jump; a measured state far from
+the commanded one is moved on to that moment with their accelerations instead.
 """
+
+from collections import deque
 
 import numpy as np
 from storm_ros.collision.factory import make_self_collision
 from storm_ros.collision.scene_grid import DistanceGrid, SceneCollisionCost
+from storm_ros.control.reference import followed, integrate_followed
 from storm_ros.mpc.controller import MPPIController, Plan, RobotState
 from storm_ros.mpc.costs.ball import BallCost
 from storm_ros.mpc.costs.self_collision import SelfCollisionTerm
@@ -22,6 +32,9 @@ from storm_ros.robot.model import RobotModel
 from storm_ros.robot.transforms import matrix_to_quat_xyzw
 from storm_ros.sim.scene import Scene
 import torch
+
+SENT_PLANS = 128
+"""Plans kept for the prediction: more than a 1 s delay at 100 Hz."""
 
 
 class Planner:
@@ -49,6 +62,7 @@ class Planner:
         if tray is not None:
             self.controller.costs.ball = BallCost(tray, kinematics.device, kinematics.dtype)
         self.ball = None
+        self.sent = deque(maxlen=SENT_PLANS)  # recent plans as JointCommands, oldest first
 
     def _apply_collision(self, collision: CollisionSettings) -> None:
         self.collision = collision
@@ -106,10 +120,37 @@ class Planner:
         position = position + velocity * (stamp - measured_at)
         ball.set_state(rotation.T @ (position - origin), rotation.T @ velocity)
 
-    def step(self, stamp: float, q, qd, qdd) -> Plan:
-        """Plan from the joint state at ``stamp`` (s); hold the current pose if no goal."""
+    def predict(self, stamp: float, q, qd, qdd, delay: float) -> RobotState:
+        """
+        Return the start state (n,) each for stamp + delay (s) from the one at ``stamp``.
+
+        The state the plans sent so far command at stamp + delay, as the
+        controller follows them, while the measured q is within
+        ``start_tolerance`` of what they command at ``stamp``; else the
+        measured (q, qd) moved on with their accelerations. With no plan yet
+        or no delay, the state itself.
+        """
+        if delay <= 0 or not self.sent:
+            return RobotState(np.asarray(q, float), np.asarray(qd, float), np.asarray(qdd, float))
+        start = stamp + delay
+        commanded = followed(self.sent, start).desired(start)
+        deviation = np.abs(followed(self.sent, stamp).desired(stamp)[0] - q).max()
+        if deviation <= self.controller.settings.start_tolerance:
+            return RobotState(*commanded)
+        q, qd = integrate_followed(self.sent, q, qd, stamp, start)
+        return RobotState(q, qd, commanded[2])
+
+    def step(self, stamp: float, q, qd, qdd, delay: float = 0.0) -> Plan:
+        """
+        Plan from the joint state at ``stamp`` (s) for ``delay`` s later; hold the pose if no goal.
+
+        The plan starts at stamp + delay, from the predicted state (``predict``).
+        """
+        state = self.predict(stamp, q, qd, qdd, delay)
         if self.controller.goal_position is None:
-            self.controller.set_goal(*self.ee_pose(q))
-        self._start_ball(stamp, q)
-        return self.controller.step(RobotState(np.asarray(q), np.asarray(qd), np.asarray(qdd)),
-                                    stamp)
+            self.controller.set_goal(*self.ee_pose(state.q))
+        start = stamp + max(delay, 0.0)
+        self._start_ball(start, state.q)
+        plan = self.controller.step(state, start)
+        self.sent.append(plan.command(stamp))
+        return plan

@@ -62,6 +62,9 @@ class MPPISettings:
     discount: float = setting('discount gamma of the cost-to-go', 0.0, 1.0)
     mean_step_size: float = setting('step size of the mean update', 0.0, 1.0)
     reset_on_new_goal: bool = setting('reset mean and noise when the goal changes')
+    start_tolerance: float = setting('delay compensation: plan from the commanded state while '
+                                     'the measured one is within this of it on every joint, '
+                                     'else from the measured state moved on (rad)', 0.0, 10.0)
     # Cost weights (paper Eq 7) and cost-term parameters.
     pose_position_weight: float = setting('alpha_p position weight of the pose cost', 0.0, 1e6)
     pose_orientation_weight: float = setting('alpha_p orientation weight of the pose cost',

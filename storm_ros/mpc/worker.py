@@ -28,11 +28,14 @@ class PlanOutput(Plan):
     """
     A Plan read back from the worker (numpy copies), with its bookkeeping.
 
-    seq: the request it answers; compute_time (s) of the step in the worker;
-    settings_version: the last settings update applied before this step.
+    seq: the request it answers; state_stamp (s): the stamp of the state it
+    was planned from (``time`` is later by the start delay); compute_time (s)
+    of the step in the worker; settings_version: the last settings update
+    applied before this step.
     """
 
     seq: int
+    state_stamp: float
     compute_time: float
     settings_version: int
 
@@ -65,7 +68,7 @@ class SharedArrays:
 def shared_layout(dof: int, max_horizon: int, max_grid_voxels: int) -> dict:
     """Return the shared-memory layout for a robot with dof joints."""
     return {
-        'state': (1 + 3 * dof,),
+        'state': (2 + 3 * dof,), 'start': (1 + 2 * dof,),
         'qdd': (dof,), 'horizon': (1,), 'step_times': (max_horizon,),
         'mean_q': (max_horizon, dof), 'mean_qd': (max_horizon, dof),
         'mean_qdd': (max_horizon, dof), 'best_ee': (BEST_ROLLOUTS, max_horizon, 3),
@@ -147,14 +150,14 @@ class PlannerWorker:
         self.shared['grid_header'][:] = [*grid.distances.shape, *grid.lower, grid.resolution]
         self._pipe.send(('scene', grid.occupied))
 
-    def request(self, stamp: float, q, qd, qdd) -> int | None:
-        """Ask for a plan from this state; return its seq, or None if still busy."""
+    def request(self, stamp: float, q, qd, qdd, delay: float = 0.0) -> int | None:
+        """Ask for a plan from this state for ``delay`` s later; return its seq (None: busy)."""
         with self._lock:
             if self.busy_with is not None:
                 return None
             self._seq += 1
             self.busy_with = self._seq
-        self.shared['state'][:] = np.concatenate([[stamp], q, qd, qdd])
+        self.shared['state'][:] = np.concatenate([[stamp, delay], q, qd, qdd])
         self._pipe.send(('step', self._seq))
         return self._seq
 
@@ -178,10 +181,11 @@ class PlannerWorker:
         s = self.shared
         n = self.dof
         h = int(s['horizon'][0])
-        state = s['state'].copy()
+        start = s['start'].copy()
         costs = s['costs']
         return PlanOutput(
-            seq=seq, time=float(state[0]), q=state[1:1 + n], qd=state[1 + n:1 + 2 * n],
+            seq=seq, state_stamp=float(s['state'][0]), time=float(start[0]), q=start[1:1 + n],
+            qd=start[1 + n:],
             qdd=s['qdd'].copy(), step_times=s['step_times'][:h].copy(),
             mean_q=s['mean_q'][:h].copy(), mean_qd=s['mean_qd'][:h].copy(),
             mean_qdd=s['mean_qdd'][:h].copy(), best_ee_positions=s['best_ee'][:, :h].copy(),
@@ -258,10 +262,10 @@ def _handle(planner, shared, message, settings_cls, collision_cls, version):
         return None
     if kind == 'step':
         state = shared['state']
-        n = (len(state) - 1) // 3
+        n = (len(state) - 2) // 3
         start = time.perf_counter()
-        plan = planner.step(float(state[0]), state[1:1 + n], state[1 + n:1 + 2 * n],
-                            state[1 + 2 * n:])
+        plan = planner.step(float(state[0]), state[2:2 + n], state[2 + n:2 + 2 * n],
+                            state[2 + 2 * n:], float(state[1]))
         _write_plan(shared, plan)
         return ('plan', message[1], time.perf_counter() - start, version[0])
     raise ValueError(f'unknown message {kind!r}')
@@ -269,6 +273,7 @@ def _handle(planner, shared, message, settings_cls, collision_cls, version):
 
 def _write_plan(shared, plan) -> None:
     h = len(plan.step_times)
+    shared['start'][:] = np.concatenate([[plan.time], plan.q, plan.qd])
     shared['qdd'][:] = plan.qdd
     shared['horizon'][0] = h
     shared['step_times'][:h] = plan.step_times

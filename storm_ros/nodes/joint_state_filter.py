@@ -1,10 +1,13 @@
 """
 ``joint_state_filter``: /joint_states -> predictive EMA filter -> /storm/joint_states_filtered.
 
-One output per accepted input, published from the input callback (no batching,
-so the lockstep simulator never waits on it), with the input's header stamp and
-the joints in the model's order. Point 0 of the latest /storm/command gives
-the acceleration of the prediction. Rejected input (missing or unknown joints,
+Every input updates the filter; the first accepted input of each
+``publish_period`` (s of stamp time, aligned with the control ticks) is
+published from the input callback (so the lockstep simulator never waits on
+it), with the input's header stamp and the joints in the model's order: the
+planner and the point-cloud filter read 100 Hz, not the 1 kHz stream. The
+latest /storm/command trajectory, sampled at the previous measurement's
+stamp, gives the acceleration of the prediction. Rejected input (missing or unknown joints,
 NaN, non-increasing stamps, bad commands) costs one log line per kind per
 second and shows in /diagnostics; the estimate stays as it was. A message
 with exactly the last accepted stamp is the lockstep simulator re-sending a
@@ -12,34 +15,19 @@ tick's state (its first may have gone out before every subscriber matched):
 the last output goes out again.
 """
 
-import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from storm_ros.estimation.joint_state_filter import (
     JointStateFilterSettings, PredictiveEmaFilter, StampError)
 from storm_ros.nodes.diagnostics import FaultReporter
 from storm_ros.nodes.launch import run_node
-from storm_ros.nodes.messages import joint_state_arrays, make_joint_state, stamp_to_seconds
+from storm_ros.nodes.messages import (
+    joint_state_arrays, make_joint_state, stamp_to_seconds, trajectory_to_command)
 from storm_ros.nodes.parameters import SettingsParameters
 from storm_ros.nodes.qos import RELIABLE, SENSOR
 from storm_ros.robot.model import RobotModel
+from storm_ros.sim.pacing import Periodic
 from trajectory_msgs.msg import JointTrajectory
-
-
-def command_acceleration(msg: JointTrajectory, names: list[str]) -> np.ndarray:
-    """Return point 0's accelerations (n,) rad/s^2 in ``names`` order; ValueError if unusable."""
-    if sorted(msg.joint_names) != sorted(names) or len(set(msg.joint_names)) != len(names):
-        raise ValueError(f'command joints {list(msg.joint_names)} are not {names}')
-    if not msg.points:
-        raise ValueError('command has no points')
-    values = np.asarray(msg.points[0].accelerations, dtype=float)
-    if values.shape != (len(names),):
-        raise ValueError(f'command point 0 has {values.size} accelerations for {len(names)} '
-                         'joints')
-    if not np.all(np.isfinite(values)):
-        raise ValueError('command point 0 has NaN or infinite accelerations')
-    index = {name: i for i, name in enumerate(msg.joint_names)}
-    return values[[index[name] for name in names]]
 
 
 class JointStateFilterNode(Node):
@@ -53,6 +41,8 @@ class JointStateFilterNode(Node):
         self.filter = PredictiveEmaFilter(self.parameters.current, len(self.names))
         self.reporter = FaultReporter(self)
         self._last_output = None
+        self._command = None
+        self._publish_due = Periodic()
         self.publisher = self.create_publisher(JointState, '/storm/joint_states_filtered', SENSOR)
         self.create_subscription(JointState, '/joint_states', self._on_joint_state, SENSOR)
         self.create_subscription(JointTrajectory, '/storm/command', self._on_command, RELIABLE)
@@ -74,8 +64,12 @@ class JointStateFilterNode(Node):
             names_ok = sorted(msg.name) == sorted(self.names)
             self.reporter.fault('joint values' if names_ok else 'joint names', str(exc))
             return
+        stamp = stamp_to_seconds(msg.header.stamp)
+        if self._command is not None and self.filter.stamp is not None:
+            self.filter.set_command(self._command.stamp,
+                                    self._command.desired(self.filter.stamp)[2])
         try:
-            state = self.filter.update(stamp_to_seconds(msg.header.stamp), position, velocity)
+            state = self.filter.update(stamp, position, velocity)
         except StampError as exc:
             self.reporter.fault('stamp', str(exc))
             return
@@ -84,6 +78,9 @@ class JointStateFilterNode(Node):
                 'reset', f'measured position {state.innovation:.3f} rad from the prediction '
                 f'(> {self.filter.settings.reset_threshold} rad): filter reset to the '
                 'measurement', rejected=False)
+        period = self.filter.settings.publish_period
+        if period > 0 and not self._publish_due.due(stamp, period):
+            return
         self._last_output = make_joint_state(self.names, msg.header.stamp, state.position,
                                              state.velocity, effort)
         self.publisher.publish(self._last_output)
@@ -91,11 +88,9 @@ class JointStateFilterNode(Node):
 
     def _on_command(self, msg: JointTrajectory) -> None:
         try:
-            acceleration = command_acceleration(msg, self.names)
+            self._command = trajectory_to_command(msg, self.names)
         except ValueError as exc:
             self.reporter.fault('command', str(exc))
-            return
-        self.filter.set_command(stamp_to_seconds(msg.header.stamp), acceleration)
 
 
 def main(args=None) -> None:

@@ -5,10 +5,12 @@ Every ``*_to_*`` reader raises ValueError with a one-line reason for bad input,
 so a node can log it once and keep its last good state.
 """
 
-from builtin_interfaces.msg import Time
+from builtin_interfaces.msg import Duration, Time
 from geometry_msgs.msg import Pose
 import numpy as np
 from sensor_msgs.msg import JointState, PointCloud2, PointField
+from storm_ros.control.reference import JointCommand
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 _FLOAT32 = PointField.FLOAT32
 
@@ -20,6 +22,60 @@ def stamp_to_seconds(stamp: Time) -> float:
 def seconds_to_stamp(seconds: float) -> Time:
     nanoseconds = int(round(seconds * 1e9))
     return Time(sec=nanoseconds // 1_000_000_000, nanosec=nanoseconds % 1_000_000_000)
+
+
+def seconds_to_duration(seconds: float) -> Duration:
+    nanoseconds = int(round(seconds * 1e9))
+    return Duration(sec=nanoseconds // 1_000_000_000, nanosec=nanoseconds % 1_000_000_000)
+
+
+def trajectory_to_command(msg: JointTrajectory, names: list[str]) -> JointCommand:
+    """
+    Return a JointTrajectory as a JointCommand with joints in ``names`` order.
+
+    Point i is due at header.stamp + its time_from_start; empty velocities or
+    accelerations read as zeros. Raises ValueError (one line) for missing,
+    unknown or repeated joints, no points, wrong lengths, non-finite values or
+    times that do not increase.
+    """
+    index = {name: i for i, name in enumerate(msg.joint_names)}
+    unknown = sorted(set(index) - set(names))
+    missing = [name for name in names if name not in index]
+    if unknown or missing or len(index) != len(msg.joint_names):
+        raise ValueError(f'joint names: missing {missing}, unknown {unknown}, '
+                         f'{len(msg.joint_names) - len(index)} repeated')
+    if not msg.points:
+        raise ValueError('no trajectory points')
+    order = [index[name] for name in names]
+    arrays = []
+    for field in ('positions', 'velocities', 'accelerations'):
+        rows = []
+        for i, point in enumerate(msg.points):
+            values = np.asarray(getattr(point, field), float)
+            if values.size == 0 and field != 'positions':
+                values = np.zeros(len(names))
+            elif values.shape != (len(names),):
+                raise ValueError(f'point {i} has {values.size} {field} for {len(names)} joints')
+            rows.append(values[order])
+        arrays.append(np.array(rows))
+    stamp = stamp_to_seconds(msg.header.stamp)
+    times = stamp + np.array([stamp_to_seconds(p.time_from_start) for p in msg.points])
+    return JointCommand(stamp, *arrays, times=times)
+
+
+def command_to_trajectory(command: JointCommand, names: list[str],
+                          frame_id: str = '') -> JointTrajectory:
+    """Return a JointCommand (joints in ``names`` order) as a JointTrajectory."""
+    msg = JointTrajectory(joint_names=list(names))
+    msg.header.stamp = seconds_to_stamp(command.stamp)
+    msg.header.frame_id = frame_id
+    msg.points = [
+        JointTrajectoryPoint(positions=q.tolist(), velocities=qd.tolist(),
+                             accelerations=qdd.tolist(),
+                             time_from_start=seconds_to_duration(t - command.stamp))
+        for t, q, qd, qdd in zip(command.times, command.position, command.velocity,
+                                 command.acceleration)]
+    return msg
 
 
 def header_stamp(data: bytes) -> float:

@@ -24,7 +24,6 @@ import math
 import threading
 import time
 
-from builtin_interfaces.msg import Duration
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, PointStamped, PoseStamped
 import numpy as np
@@ -34,6 +33,7 @@ from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import ColorRGBA
 from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.estimation.ball_tracker import BallTracker
+from storm_ros.mpc.delay import DelayEstimator, parse_delay
 from storm_ros.mpc.goal import validate_goal
 from storm_ros.mpc.settings import (
     CollisionSettings, MPPISettings, PLANNER_FILE, PLANNER_NODE)
@@ -41,15 +41,15 @@ from storm_ros.mpc.worker import PlannerWorker
 from storm_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC, FaultReporter
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import (
-    arrays_to_pose, cloud_to_xyz, header_stamp, joint_state_arrays, pose_to_arrays,
-    seconds_to_stamp, stamp_to_seconds)
+    arrays_to_pose, cloud_to_xyz, command_to_trajectory, header_stamp, joint_state_arrays,
+    pose_to_arrays, seconds_to_stamp, stamp_to_seconds)
 from storm_ros.nodes.parameters import SettingsParameters
 from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
 from storm_ros.robot.model import RobotModel
 from storm_ros.robot.transforms import matrix_to_quat_xyzw, quaternion_error_percent
 from storm_ros.settings import load_settings, setting
 import torch
-from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import Marker, MarkerArray
 
 
@@ -77,16 +77,18 @@ class PlannerNodeSettings:
                                              read_only=True)
     ball_gate: float = setting('ball tracker: a measurement this far from the prediction '
                                'restarts the track (m)', 1e-3, 10.0, read_only=True)
+    delay_compensation: str = setting("plan for this long after the state's stamp: 'auto' (a "
+                                      'high percentile of the measured latency), '
+                                      "'off', or seconds")
+
+    def check(self) -> None:
+        """Raise ValueError for an unusable delay_compensation."""
+        parse_delay(self.delay_compensation)
 
     @classmethod
     def defaults(cls) -> 'PlannerNodeSettings':
         """Read the defaults from config/planner.yaml."""
         return load_settings(cls, PLANNER_FILE, PLANNER_NODE)
-
-
-def seconds_to_duration(seconds: float) -> Duration:
-    nanoseconds = int(round(seconds * 1e9))
-    return Duration(sec=nanoseconds // 1_000_000_000, nanosec=nanoseconds % 1_000_000_000)
 
 
 class MPPIPlannerNode(Node):
@@ -124,6 +126,8 @@ class MPPIPlannerNode(Node):
         self._compute_times = deque(maxlen=200)
         self._unreported_times = []
         self._plan_stamps = deque(maxlen=200)
+        self._delays = DelayEstimator()
+        self._delay = 0.0
         self._last_plan = None
         self._last_markers = -math.inf
         self._settings_accepted_at = {}
@@ -190,11 +194,10 @@ class MPPIPlannerNode(Node):
             tick = self._next_tick
             if stamp + 1e-6 < tick:
                 plan = self._last_plan
-                if plan is not None and abs(plan.time - stamp) < 1e-6 and not self._stale:
+                if plan is not None and abs(plan.state_stamp - stamp) < 1e-6 and not self._stale:
                     # The lockstep simulator re-sends a tick's state while it waits:
                     # the command for it may have been lost, send it again.
-                    self.command_publisher.publish(self._command(plan,
-                                                                 seconds_to_stamp(plan.time)))
+                    self.command_publisher.publish(self._command(plan))
                 return
         # Checked before deserialising: under load the worker is busy for most 1 kHz states.
         if self.worker.busy_with is not None:
@@ -212,7 +215,9 @@ class MPPIPlannerNode(Node):
             period = self.mppi.current.control_period
             self._next_tick = (math.floor(stamp / period + 1e-6) + 1) * period
             qdd = self._last_qdd
-        if self.worker.request(stamp, q, qd, qdd) is None:
+            self._delay = self._delays.delay(self.options.current.delay_compensation)
+            delay = self._delay
+        if self.worker.request(stamp, q, qd, qdd, delay) is None:
             with self._lock:
                 self._next_tick = tick
             self._overrun(tick)
@@ -290,9 +295,12 @@ class MPPIPlannerNode(Node):
             stale = self._stale
         if stale:
             return
-        stamp = seconds_to_stamp(plan.time)
-        self.command_publisher.publish(self._command(plan, stamp))
+        self.command_publisher.publish(self._command(plan))
+        latency = self.get_clock().now().nanoseconds * 1e-9 - plan.state_stamp
+        with self._lock:
+            self._delays.add(latency)
         self.reporter.count('commands')
+        stamp = seconds_to_stamp(plan.time)
         pose = self._ee_pose(plan.q)
         msg = PoseStamped()
         msg.header.stamp, msg.header.frame_id = stamp, self.options.current.base_frame
@@ -302,22 +310,9 @@ class MPPIPlannerNode(Node):
             self._last_markers = plan.time
             self.marker_publisher.publish(self._markers(plan, stamp))
 
-    def _command(self, plan, stamp) -> JointTrajectory:
-        msg = JointTrajectory()
-        msg.header.stamp = stamp
-        msg.header.frame_id = self.options.current.base_frame
-        msg.joint_names = list(self.names)
-        first = JointTrajectoryPoint(positions=plan.q.tolist(), velocities=plan.qd.tolist(),
-                                     accelerations=plan.qdd.tolist(),
-                                     time_from_start=seconds_to_duration(0.0))
-        points = [first]
-        next_qdd = np.vstack([plan.mean_qdd[1:], plan.mean_qdd[-1:]])
-        for t, q, qd, qdd in zip(plan.step_times, plan.mean_q, plan.mean_qd, next_qdd):
-            points.append(JointTrajectoryPoint(positions=q.tolist(), velocities=qd.tolist(),
-                                               accelerations=qdd.tolist(),
-                                               time_from_start=seconds_to_duration(t)))
-        msg.points = points
-        return msg
+    def _command(self, plan) -> JointTrajectory:
+        return command_to_trajectory(plan.command(plan.state_stamp), self.names,
+                                     self.options.current.base_frame)
 
     def _ee_pose(self, q):
         result = self._kinematics(torch.as_tensor(np.asarray(q)[None]), jacobian=False,
@@ -391,6 +386,8 @@ class MPPIPlannerNode(Node):
             values['settings_accepted_at'] = f'{accepted.get(version, 0.0):.3f}'
             values['settings_applied_at'] = f'{applied.get(version, 0.0):.3f}'
         values['pose_position_weight'] = str(self.mppi.current.pose_position_weight)
+        values['start_delay_ms'] = f'{1e3 * self._delay:.1f}'
+
         tracker = self.ball_tracker
         if tracker.stamp is not None:
             values['ball_position_m'] = ' '.join(f'{v:.4f}' for v in tracker.position)

@@ -12,7 +12,10 @@ log line per kind per second; the last good scene stays published.
 
 The camera topic is subscribed twice, best effort (a streaming camera) and
 transient-local (a camera that latches one cloud, possibly before this node
-started); a cloud that both deliver is used once.
+started); a cloud that both deliver is used once. In static mode both
+subscriptions end once the scene is captured (the simulated camera then stops
+rendering, and /storm/robot_points stops), and come back with a settings
+change, which captures the scene again.
 """
 
 from rclpy.event_handler import SubscriptionEventCallbacks
@@ -51,13 +54,31 @@ class PointCloudFilterNode(Node):
         self._last_cloud_stamp = None
         self.create_subscription(JointState, '/storm/joint_states_filtered',
                                  self._on_joint_state, SENSOR)
+        self._camera_subscriptions = []
+        self._subscribe_camera()
+
+    def _subscribe_camera(self) -> None:
+        if self._camera_subscriptions:
+            return
         for qos in (SENSOR, LATCHED):  # a streaming camera is incompatible with LATCHED: quiet
-            self.create_subscription(PointCloud2, '/camera/depth/points', self._on_cloud, qos,
-                                     event_callbacks=SubscriptionEventCallbacks(
-                                         incompatible_qos=lambda _event: None))
+            self._camera_subscriptions.append(self.create_subscription(
+                PointCloud2, '/camera/depth/points', self._on_cloud, qos,
+                event_callbacks=SubscriptionEventCallbacks(incompatible_qos=lambda _: None)))
+
+    def _unsubscribe_camera(self) -> None:
+        """End the camera subscriptions (from a one-shot timer: never inside their callback)."""
+        self._unsubscribe_timer.cancel()
+        self.destroy_timer(self._unsubscribe_timer)
+        if self.perception.capturing:
+            return  # a settings change started a new capture meanwhile
+        for subscription in self._camera_subscriptions:
+            self.destroy_subscription(subscription)
+        self._camera_subscriptions = []
+        self.get_logger().info('static scene kept: camera unsubscribed until a settings change')
 
     def _on_settings(self, _settings) -> None:
         self.perception.configure(self.parameters.current, self.camera.current.camera_to_base())
+        self._subscribe_camera()
         if self.parameters.current.mode == 'static':
             self.get_logger().info('settings changed: capturing the static scene again')
 
@@ -73,7 +94,7 @@ class PointCloudFilterNode(Node):
 
     def _on_cloud(self, msg: PointCloud2) -> None:
         stamp = (msg.header.stamp.sec, msg.header.stamp.nanosec)
-        if stamp == self._last_cloud_stamp:
+        if stamp == self._last_cloud_stamp or not self.perception.capturing:
             return
         self._last_cloud_stamp = stamp
         self.reporter.count('clouds received')
@@ -106,6 +127,7 @@ class PointCloudFilterNode(Node):
             self.reporter.count('scenes published')
             if self.parameters.current.mode == 'static':
                 self.get_logger().info(f'static scene: {len(result.scene)} points')
+                self._unsubscribe_timer = self.create_timer(0.0, self._unsubscribe_camera)
 
 
 def main(args=None) -> None:

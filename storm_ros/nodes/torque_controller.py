@@ -1,11 +1,13 @@
 """
 ``torque_controller``: the MuJoCo cell behind the 1 kHz Eq 8 torque controller.
 
-Subscribes /storm/command (trajectory_msgs/JointTrajectory, point 0 = desired
-state at the header stamp, joints matched by name). Publishes every physics
-step /joint_states (measured q, qd with noise, effort = applied torque) and
-/clock, the depth camera on /camera/depth/points (organised PointCloud2 in the
-camera optical frame, NaN where no return), and /diagnostics. Service
+Subscribes /storm/command (trajectory_msgs/JointTrajectory, joints matched by
+name, point i due at the header stamp + its time_from_start; the torque law
+follows it by time, storm_ros.control.controller). Publishes every physics
+step /joint_states (measured q, qd with noise, effort = applied torque), at
+every control tick /clock, the depth camera on /camera/depth/points (organised
+PointCloud2 in the camera optical frame, NaN where no return; not rendered
+while nobody subscribes), and /diagnostics. Service
 ~/reset (std_srvs/Trigger) puts the arm back at ``sim.initial_configuration``.
 With a ball in the scene (balancing task) it also publishes, at ``ball_rate``
 of sim time, /ball/position (geometry_msgs/PointStamped in the base frame, with
@@ -53,15 +55,15 @@ from std_srvs.srv import Trigger
 from storm_ros.camera import CameraSettings, load_camera_settings
 from storm_ros.control.controller import (
     ACCEPTED, ControllerSettings, HOLDING, STALE, TRACKING)
-from storm_ros.control.reference import JointCommand
 from storm_ros.nodes.launch import run_node
-from storm_ros.nodes.messages import seconds_to_stamp, stamp_to_seconds, xyz_to_cloud
+from storm_ros.nodes.messages import seconds_to_stamp, trajectory_to_command, xyz_to_cloud
 from storm_ros.nodes.parameters import SettingsParameters
 from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
 from storm_ros.robot.model import RobotModel
 from storm_ros.settings import setting
 from storm_ros.sim.camera import DepthFrame, DepthNoiseSettings
-from storm_ros.sim.cell import file_settings, NODE_NAME, SimulatedCell, STEP_COUNTERS
+from storm_ros.sim.cell import (
+    file_settings, NODE_NAME, physics_steps, SimulatedCell, STEP_COUNTERS)
 from storm_ros.sim.model import TRAY_BODY
 from storm_ros.sim.pacing import Periodic, RateMeter, RealtimePacer
 from storm_ros.sim.scene import Scene
@@ -90,6 +92,9 @@ class TorqueControllerSettings:
     lockstep_startup_timeout: float = setting('lockstep: longest wall-clock wait for the very '
                                               'first command, while the planner starts (s)',
                                               0.001, 3600.0)
+    lockstep_latency: float = setting('lockstep: a command reaches the controller this long '
+                                      'after it came in, an emulated planner latency (s, '
+                                      'whole 1 ms physics steps)', 0.0, 1.0)
     camera_mode: str = setting('stream: clouds at camera_rate; latched: one transient-local '
                                'cloud after start-up and each reset; disabled',
                                choices=('stream', 'latched', 'disabled'), read_only=True)
@@ -99,36 +104,6 @@ class TorqueControllerSettings:
                                         0.01, 10.0, read_only=True)
     ball_rate: float = setting('ball positions per second of simulation time (Hz; scenes '
                                'with a ball)', 0.1, 1000.0)
-
-
-def trajectory_command(msg: JointTrajectory, names: list[str]) -> JointCommand:
-    """
-    Return point 0 of a command as a JointCommand with joints in ``names`` order.
-
-    Its time is header.stamp + time_from_start; empty velocities or
-    accelerations read as zeros. Raises ValueError (one line) for missing,
-    unknown or repeated joints, wrong lengths, no points or non-finite values.
-    """
-    index = {name: i for i, name in enumerate(msg.joint_names)}
-    unknown = sorted(set(index) - set(names))
-    missing = [name for name in names if name not in index]
-    if unknown or missing or len(index) != len(msg.joint_names):
-        raise ValueError(f'joint names: missing {missing}, unknown {unknown}, '
-                         f'{len(msg.joint_names) - len(index)} repeated')
-    if not msg.points:
-        raise ValueError('no trajectory points')
-    point = msg.points[0]
-    order = [index[name] for name in names]
-    arrays = []
-    for field in ('positions', 'velocities', 'accelerations'):
-        values = np.asarray(getattr(point, field), float)
-        if values.size == 0 and field != 'positions':
-            values = np.zeros(len(names))
-        elif values.shape != (len(names),):
-            raise ValueError(f'point 0 has {values.size} {field} for {len(names)} joints')
-        arrays.append(values[order])
-    stamp = stamp_to_seconds(msg.header.stamp) + stamp_to_seconds(point.time_from_start)
-    return JointCommand(stamp, *arrays)
 
 
 class TorqueControllerNode(Node):
@@ -147,6 +122,7 @@ class TorqueControllerNode(Node):
             self.robot, Scene.load(simulator_settings.scene_file), simulator_settings,
             self._controller_params.current, self._camera_params.current,
             self._depth_params.current, self.settings.control_period, self._on_transition)
+        self._apply_latency(self.settings)
         self._joint_state = JointState(name=self.robot.joint_names)
         self._clock_msg = Clock()
         self._state_pub = self.create_publisher(JointState, '/joint_states', SENSOR)
@@ -191,8 +167,12 @@ class TorqueControllerNode(Node):
             if len(settings.kp) != self.robot.dof:
                 raise ValueError(f'kp and kd need {self.robot.dof} values')
 
+        def check_node(settings: TorqueControllerSettings):
+            physics_steps(settings.lockstep_latency, 'lockstep_latency')
+
         self._node_params = SettingsParameters(
-            self, file_settings(TorqueControllerSettings, ''), on_change=self._on_node_settings)
+            self, file_settings(TorqueControllerSettings, ''), on_change=self._on_node_settings,
+            validate=check_node)
         self._sim_params = SettingsParameters(
             self, file_settings(SimulatorSettings, 'sim.'), 'sim.',
             lambda s: self._queue(self.cell.simulator.configure, s), check_simulator)
@@ -216,6 +196,10 @@ class TorqueControllerNode(Node):
 
     def _on_node_settings(self, settings: TorqueControllerSettings) -> None:
         self.settings = settings
+        self._queue(self._apply_latency, settings)
+
+    def _apply_latency(self, settings: TorqueControllerSettings) -> None:
+        self.cell.latency = settings.lockstep_latency if settings.mode == 'lockstep' else 0.0
 
     def _on_camera_settings(self, _) -> None:
         self._queue(self.cell.camera.configure, self._camera_params.current,
@@ -230,7 +214,7 @@ class TorqueControllerNode(Node):
 
     def _on_command(self, msg: JointTrajectory) -> None:
         try:
-            command = trajectory_command(msg, self.robot.joint_names)
+            command = trajectory_to_command(msg, self.robot.joint_names)
         except ValueError as exc:
             self._queue(self.cell.reject, str(exc))
             return
@@ -339,23 +323,32 @@ class TorqueControllerNode(Node):
         if self._has_ball and self._ball_due.due(cell.time, 1.0 / self.settings.ball_rate):
             self._publish_ball()  # before the state: the planner's tick then sees it
         self._publish_state()
-        if self.settings.camera_mode == 'stream' and self._camera_due.due(
-                cell.time, 1.0 / self.settings.camera_rate):
+        if (self.settings.camera_mode == 'stream'
+                and self._camera_due.due(cell.time, 1.0 / self.settings.camera_rate)
+                and self._cloud_pub.get_subscription_count()):
             self._publish_cloud(self._render())
 
     def _publish_state(self, resend: bool = False) -> None:
-        """Publish /joint_states and /clock for the current time (resend: the same again)."""
+        """
+        Publish /joint_states for the current time, and /clock at a tick (resend: the same).
+
+        /clock goes out once per control tick, not per physics step: every node
+        with use_sim_time subscribes it, and 1 kHz costs each of them a quarter
+        of a core here.
+        """
+        cell = self.cell
         if not resend:
-            cell = self.cell
             stamp = seconds_to_stamp(cell.time)
             position, velocity = cell.simulator.measure()
             msg = self._joint_state
             msg.header.stamp = stamp
             msg.position, msg.velocity = position.tolist(), velocity.tolist()
             msg.effort = cell.simulator.torque.tolist()
-            self._clock_msg.clock = stamp
+            if cell.at_tick():
+                self._clock_msg.clock = stamp
         self._state_pub.publish(self._joint_state)
-        self._clock_pub.publish(self._clock_msg)
+        if resend or cell.at_tick():
+            self._clock_pub.publish(self._clock_msg)
         self._last_publish = time.monotonic()
 
     def _publish_ball(self) -> None:

@@ -6,10 +6,13 @@ computes the torque for the current state from the held command and advances
 the physics by 1 ms. Control ticks are the multiples of ``control_period``; in
 lockstep the node calls ``step()`` at a tick only once ``command_ready()`` (or
 its wall-clock timeout has passed). A reset moves time on to the next tick, so
-every state the planner sees after it is stamped after the reset.
+every state the planner sees after it is stamped after the reset. With a
+``latency`` (s, whole physics steps) a received command reaches the
+controller only that much later, as if in transit: the lockstep gate opens on
+its receipt, the arm follows the previous trajectory until its delivery.
 """
 
-from collections import Counter
+from collections import Counter, deque
 import math
 
 import numpy as np
@@ -20,6 +23,7 @@ from storm_ros.control.reference import JointCommand
 from storm_ros.robot.model import RobotModel
 from storm_ros.settings import load_settings, parameter_file_values
 from storm_ros.sim.camera import DepthCamera, DepthFrame, DepthNoiseSettings
+from storm_ros.sim.model import PHYSICS_TIMESTEP
 from storm_ros.sim.scene import Scene
 from storm_ros.sim.simulator import (
     ContactCounts, parse_configuration, Simulator, SimulatorSettings)
@@ -51,15 +55,14 @@ class SimulatedCell:
                                            self.simulator.timestep, on_transition)
         self.camera = DepthCamera(self.simulator.model, camera_settings, noise_settings,
                                   self.simulator.rng)
-        self.steps_per_tick = round(control_period / self.simulator.timestep)
-        if self.steps_per_tick < 1 or not math.isclose(
-                self.steps_per_tick * self.simulator.timestep, control_period):
-            raise ValueError(f'control_period {control_period} s is not a whole number of '
-                             f'{self.simulator.timestep} s physics steps')
+        self.steps_per_tick = physics_steps(control_period, 'control_period')
+        if self.steps_per_tick < 1:
+            raise ValueError('control_period must be at least one physics step')
         self.counters = Counter(dict.fromkeys(
             (ACCEPTED, STALE, REJECTED, *STEP_COUNTERS), 0))
         self.contacts = ContactCounts(0, 0)
         self._has_ball = scene.ball is not None
+        self.latency = 0.0
         self.reset()
 
     @classmethod
@@ -98,13 +101,36 @@ class SimulatedCell:
         """Whether the current time is a control tick."""
         return self.simulator.steps % self.steps_per_tick == 0
 
-    def command_ready(self) -> bool:
-        """Whether a valid command stamped at or after the current time is held."""
-        command = self.controller.command
-        return command is not None and command.stamp >= self.time - TIME_TOLERANCE
+    @property
+    def latency(self) -> float:
+        """Delay (s) between a command's receipt and its delivery to the controller."""
+        return self._latency_steps * self.simulator.timestep
 
-    def submit(self, command: JointCommand) -> str:
-        """Hand a command to the controller; return its outcome (controller.submit)."""
+    @latency.setter
+    def latency(self, seconds: float) -> None:
+        self._latency_steps = max(physics_steps(seconds, 'latency'), 0)
+
+    def command_ready(self) -> bool:
+        """Whether a command planned from the state at or after the current time came in."""
+        return self._received_stamp >= self.time - TIME_TOLERANCE
+
+    def submit(self, command: JointCommand) -> str | None:
+        """
+        Take a received command; return its outcome (controller.submit).
+
+        With a latency the command is queued for delivery and None returned;
+        its outcome is counted when it reaches the controller.
+        """
+        if self._latency_steps:
+            self._in_transit.append((self.simulator.steps + self._latency_steps, command))
+            self._received_stamp = max(self._received_stamp, command.stamp)
+            return None
+        outcome = self._deliver(command)
+        if outcome == ACCEPTED:
+            self._received_stamp = max(self._received_stamp, command.stamp)
+        return outcome
+
+    def _deliver(self, command: JointCommand) -> str:
         outcome = self.controller.submit(self.time, command)
         self.counters[outcome] += 1
         return outcome
@@ -112,6 +138,7 @@ class SimulatedCell:
     def reject(self, reason: str) -> None:
         """Brake for an invalid command (reason: one line)."""
         self.counters[REJECTED] += 1
+        self._received_stamp = -math.inf
         self.controller.reject(self.time, reason)
 
     def reset(self, q=None) -> None:
@@ -130,10 +157,14 @@ class SimulatedCell:
         self.simulator.torque = self.controller.torque.copy()
         self.contacts = self.simulator.contacts()
         self.ball_off_tray_steps = 0
+        self._received_stamp = -math.inf
+        self._in_transit = deque()  # (delivery step, command), in order of receipt
 
     def step(self) -> None:
         """Apply the torque law to the current state and advance the physics by one step."""
         sim = self.simulator
+        while self._in_transit and self._in_transit[0][0] <= sim.steps:
+            self._deliver(self._in_transit.popleft()[1])
         tau = self.controller.compute(self.time, sim.arm_position, sim.arm_velocity,
                                       sim.mass_matrix(), sim.bias())
         sim.step(tau)
@@ -150,6 +181,15 @@ class SimulatedCell:
     def render(self) -> DepthFrame:
         """Render the depth camera at the current state."""
         return self.camera.render(self.simulator.data)
+
+
+def physics_steps(seconds: float, name: str) -> int:
+    """Return ``seconds`` as a whole number of physics steps; ValueError naming it if not."""
+    steps = round(seconds / PHYSICS_TIMESTEP)
+    if not math.isclose(steps * PHYSICS_TIMESTEP, seconds, abs_tol=1e-9):
+        raise ValueError(f'{name} {seconds} s is not a whole number of {PHYSICS_TIMESTEP} s '
+                         'physics steps')
+    return steps
 
 
 def file_settings(cls, prefix: str = ''):

@@ -1,0 +1,59 @@
+"""
+The start delay of a plan: how long after its state's stamp the command takes effect.
+
+The planner plans for that moment (storm_ros.mpc.planner.Planner.predict), so
+a command that arrives late still starts where the arm will be. The delay is
+a fixed number of seconds, 'off' (0), or 'auto': a high percentile of the
+recently measured state-to-command latencies (ROS clock at publication minus
+the state's stamp), rounded up to whole milliseconds and capped at
+``MAX_AUTO_DELAY``. In lockstep the measured latency is zero, so 'auto' plans
+from the state itself there.
+"""
+
+from collections import deque
+import math
+
+import numpy as np
+
+AUTO, OFF = 'auto', 'off'
+MAX_AUTO_DELAY = 0.2
+"""Longest automatic delay (s): beyond it the plan's start would be a guess."""
+
+
+def parse_delay(text: str) -> float | None:
+    """Return the fixed delay (s) of a setting, None for 'auto'; ValueError if unusable."""
+    text = str(text).strip().lower()
+    if text == AUTO:
+        return None
+    if text == OFF:
+        return 0.0
+    try:
+        seconds = float(text)
+    except ValueError:
+        raise ValueError(f"delay_compensation must be 'auto', 'off' or seconds, "
+                         f'got {text!r}') from None
+    if not 0.0 <= seconds <= 1.0:
+        raise ValueError(f'delay_compensation {seconds} s is outside 0 .. 1 s')
+    return seconds
+
+
+class DelayEstimator:
+    """Start delay (s) from a setting and the latencies measured so far."""
+
+    def __init__(self, window: int = 50, percentile: float = 90.0):
+        self.percentile = percentile
+        self._latencies = deque(maxlen=window)
+
+    def add(self, latency: float) -> None:
+        """Record one measured state-to-command latency (s)."""
+        self._latencies.append(max(float(latency), 0.0))
+
+    def delay(self, setting: str) -> float:
+        """Return the seconds to plan ahead under ``setting`` ('auto', 'off' or seconds)."""
+        fixed = parse_delay(setting)
+        if fixed is not None:
+            return fixed
+        if not self._latencies:
+            return 0.0
+        measured = float(np.percentile(self._latencies, self.percentile))
+        return min(math.ceil(measured * 1e3 - 1e-6) * 1e-3, MAX_AUTO_DELAY)
