@@ -82,3 +82,7 @@ mppi_planner:
     # Plan for the moment the command takes effect: 'auto' (the 90th percentile of the
     # recent state-to-command latencies, 0 in lockstep), 'off', or seconds.
     delay_compensation: auto
+    # Rate governor (opt-in): lower num_particles down to min_particles while a plan takes
+    # longer than the control period, raise it back when there is time.
+    adaptive_particles: false
+    min_particles: 100

@@ -4,8 +4,8 @@
 torque_controller:
   ros__parameters:
     # realtime: physics paced at 1 kHz against the wall clock; lockstep: at every
-    # control tick wait for the planner's command stamped at or after the tick.
-    mode: lockstep
+    # control tick wait for the command planned from that tick's state (tests, evaluations).
+    mode: realtime
     control_period: 0.01
     # Lockstep: longest wall-clock wait for the command of a tick; after it the cell
     # runs at wall-clock pace (watchdog braking) until the next command.

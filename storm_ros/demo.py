@@ -6,7 +6,8 @@ pointcloud_filter, mppi_planner and bag_recorder as separate processes, sends th
 config/demo_goals.yaml one after the other on /goal_pose, and prints per goal
 the position / orientation error, time to reach, smallest clearance between the
 robot's spheres and the scene obstacles, and the planner's latency. A realtime
-run whose commands mostly arrived after the watchdog's command_timeout says so.
+run whose commands mostly arrived after their usable end (the watchdog's
+trajectory_timeout) says so.
 """
 
 import argparse
@@ -73,10 +74,10 @@ def stale_command_hint(simulator: dict[str, str]) -> str | None:
     accepted = int(simulator.get('commands_accepted', 0))
     if stale <= accepted:
         return None
-    return (f'{stale} of {stale + accepted} well-formed commands arrived older than the '
-            f"controller's command_timeout (median latency "
+    return (f'{stale} of {stale + accepted} well-formed commands arrived past their usable '
+            f"end (the controller's trajectory_timeout; median latency "
             f'{simulator.get("command_latency_median_ms", "n/a")} ms): the planner cannot keep '
-            'up in real time here; run with --lockstep (scripts/demo)')
+            'up in real time here; try fewer num_particles or scripts/demo --lockstep')
 
 
 def main(argv=None) -> int:

@@ -103,6 +103,7 @@ class PlannerWorker:
         self.busy_with = None
         self._pending = None
         self._lock = threading.Lock()
+        self._send_lock = threading.Lock()  # the node's executor and plan receiver both send
 
     def start(self, timeout: float = 120.0) -> None:
         """Start the process and wait until its controller is built."""
@@ -116,25 +117,29 @@ class PlannerWorker:
         if reply[0] != 'ready':
             raise RuntimeError(f'planner worker failed to start: {reply[1]}')
 
+    def _send(self, message: tuple) -> None:
+        with self._send_lock:
+            self._pipe.send(message)
+
     def alive(self) -> bool:
         return self.process.is_alive()
 
     def set_goal(self, position, quaternion_xyzw) -> None:
-        self._pipe.send(('goal', [float(v) for v in position],
-                         [float(v) for v in quaternion_xyzw]))
+        self._send(('goal', [float(v) for v in position], [float(v) for v in quaternion_xyzw]))
 
     def set_ball(self, stamp: float, position, velocity) -> None:
         """Send the ball estimate at ``stamp`` (s): position (3,) m, velocity (3,) m/s, base."""
-        self._pipe.send(('ball', float(stamp), [float(v) for v in position],
-                         [float(v) for v in velocity]))
+        self._send(('ball', float(stamp), [float(v) for v in position],
+                    [float(v) for v in velocity]))
 
     def update_settings(self, settings=None, collision=None) -> int:
         """Send new settings, applied before the worker's next step; return their version."""
-        self.settings_version += 1
-        self._pipe.send(('settings', self.settings_version,
-                         None if settings is None else asdict(settings),
-                         None if collision is None else asdict(collision)))
-        return self.settings_version
+        with self._lock:
+            self.settings_version += 1
+            version = self.settings_version
+        self._send(('settings', version, None if settings is None else asdict(settings),
+                    None if collision is None else asdict(collision)))
+        return version
 
     def set_scene(self, grid) -> None:
         """Copy a DistanceGrid into shared memory and tell the worker."""
@@ -148,7 +153,7 @@ class PlannerWorker:
             self._pending = None
         self.shared['grid'][:size] = grid.distances.ravel()
         self.shared['grid_header'][:] = [*grid.distances.shape, *grid.lower, grid.resolution]
-        self._pipe.send(('scene', grid.occupied))
+        self._send(('scene', grid.occupied))
 
     def request(self, stamp: float, q, qd, qdd, delay: float = 0.0) -> int | None:
         """Ask for a plan from this state for ``delay`` s later; return its seq (None: busy)."""
@@ -158,7 +163,7 @@ class PlannerWorker:
             self._seq += 1
             self.busy_with = self._seq
         self.shared['state'][:] = np.concatenate([[stamp, delay], q, qd, qdd])
-        self._pipe.send(('step', self._seq))
+        self._send(('step', self._seq))
         return self._seq
 
     def receive(self, timeout: float):

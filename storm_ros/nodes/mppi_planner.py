@@ -19,6 +19,7 @@ good estimate stays; a jump past ball_gate restarts the track (a warning).
 """
 
 from collections import deque
+import dataclasses
 from dataclasses import dataclass
 import math
 import threading
@@ -35,6 +36,7 @@ from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.estimation.ball_tracker import BallTracker
 from storm_ros.mpc.delay import DelayEstimator, parse_delay
 from storm_ros.mpc.goal import validate_goal
+from storm_ros.mpc.governor import ParticleGovernor
 from storm_ros.mpc.settings import (
     CollisionSettings, MPPISettings, PLANNER_FILE, PLANNER_NODE)
 from storm_ros.mpc.worker import PlannerWorker
@@ -51,6 +53,10 @@ from storm_ros.settings import load_settings, setting
 import torch
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import Marker, MarkerArray
+
+
+CLOCK_MISMATCH = 3600.0
+"""State stamps this far (s) from the node's clock come from another time base."""
 
 
 @dataclass(frozen=True)
@@ -81,6 +87,12 @@ class PlannerNodeSettings:
                                       'high percentile of the measured latency), '
                                       "'off', or seconds")
 
+    adaptive_particles: bool = setting('rate governor: lower num_particles (not below '
+                                       'min_particles) while a plan takes longer than the '
+                                       'control period, raise it back when there is time')
+    min_particles: int = setting('rate governor: the fewest particles it goes down to',
+                                 8, 20000)
+
     def check(self) -> None:
         """Raise ValueError for an unusable delay_compensation."""
         parse_delay(self.delay_compensation)
@@ -99,7 +111,8 @@ class MPPIPlannerNode(Node):
         self.robot = RobotModel.load()
         self.names = self.robot.joint_names
         self.reporter = FaultReporter(self)
-        self.options = SettingsParameters(self, PlannerNodeSettings.defaults())
+        self.options = SettingsParameters(self, PlannerNodeSettings.defaults(),
+                                          on_change=self._on_options)
         self.mppi = SettingsParameters(self, MPPISettings.defaults(),
                                        on_change=self._on_mppi_settings)
         self.collision = SettingsParameters(self, CollisionSettings.defaults(),
@@ -112,7 +125,10 @@ class MPPIPlannerNode(Node):
         options = self.options.current
         self.ball_tracker = BallTracker(options.ball_measurement_noise,
                                         options.ball_acceleration_noise, options.ball_gate)
-        self.worker = PlannerWorker(self.mppi.current, self.collision.current,
+        mppi = self.mppi.current
+        self.governor = ParticleGovernor(options.min_particles, mppi.num_particles,
+                                         mppi.control_period)
+        self.worker = PlannerWorker(self._worker_settings(), self.collision.current,
                                     threads=options.worker_threads)
         self.get_logger().info('starting the MPPI worker process')
         self.worker.start()
@@ -133,6 +149,7 @@ class MPPIPlannerNode(Node):
         self._settings_accepted_at = {}
         self._settings_applied_at = {}
         self._stale = False
+        self._clock_mismatch_told = False
         self._running = True
 
         self.command_publisher = self.create_publisher(JointTrajectory, '/storm/command',
@@ -153,8 +170,23 @@ class MPPIPlannerNode(Node):
         self.get_logger().info('mppi_planner ready')
 
     # Inputs.
+    def _worker_settings(self) -> MPPISettings:
+        """Return the MPPI settings with the governor's particle count when it is on."""
+        settings = self.mppi.current
+        if not self.options.current.adaptive_particles:
+            return settings
+        return dataclasses.replace(settings, num_particles=self.governor.count)
+
     def _on_mppi_settings(self, settings: MPPISettings) -> None:
-        self._accepted(self.worker.update_settings(settings=settings))
+        self.governor.configure(self.options.current.min_particles, settings.num_particles,
+                                settings.control_period)
+        self._accepted(self.worker.update_settings(settings=self._worker_settings()))
+
+    def _on_options(self, options: PlannerNodeSettings) -> None:
+        settings = self.mppi.current
+        self.governor.configure(options.min_particles, settings.num_particles,
+                                settings.control_period)
+        self._accepted(self.worker.update_settings(settings=self._worker_settings()))
 
     def _on_collision_settings(self, settings: CollisionSettings) -> None:
         self._accepted(self.worker.update_settings(collision=settings))
@@ -285,6 +317,8 @@ class MPPIPlannerNode(Node):
                 return  # Ctrl-C shut the context down while this plan went out
 
     def _on_plan(self, plan) -> None:
+        if self.options.current.adaptive_particles and self.governor.update(plan.compute_time):
+            self.worker.update_settings(settings=self._worker_settings())
         with self._lock:
             self._last_qdd = plan.qdd
             self._last_plan = plan
@@ -351,6 +385,16 @@ class MPPIPlannerNode(Node):
             stale = last is not None and now - last > self.options.current.stale_state_timeout
             changed = stale != self._stale
             self._stale = stale
+        if last is not None and abs(now - last) > CLOCK_MISMATCH:
+            self.reporter.count('clock mismatches')
+            if not self._clock_mismatch_told:
+                self._clock_mismatch_told = True
+                use_sim_time = str(self.get_parameter('use_sim_time').value).lower()
+                self.get_logger().error(
+                    f'filtered joint states are stamped {last:.3f} s but the clock of this '
+                    f'node reads {now:.3f} s (use_sim_time is {use_sim_time}): not commanding; '
+                    'with the simulated cell set use_sim_time:=true, with a real arm false')
+            return
         if changed and stale:
             self.get_logger().warning(
                 f'no filtered joint state for {now - last:.3f} s: commands stopped')
@@ -387,6 +431,7 @@ class MPPIPlannerNode(Node):
             values['settings_applied_at'] = f'{applied.get(version, 0.0):.3f}'
         values['pose_position_weight'] = str(self.mppi.current.pose_position_weight)
         values['start_delay_ms'] = f'{1e3 * self._delay:.1f}'
+        values['particles_in_use'] = str(self._worker_settings().num_particles)
 
         tracker = self.ball_tracker
         if tracker.stamp is not None:

@@ -1,0 +1,61 @@
+"""
+Planner + MuJoCo cell closed loop with an emulated command latency (core, no ROS).
+
+The loop of the lockstep cell without the middleware: at every control tick
+the planner plans from the measured state, its command reaches the torque
+controller ``latency`` later (SimulatedCell.latency, the torque_controller's
+lockstep_latency), the physics runs on in between.
+"""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from storm_ros.demo import load_goals
+from storm_ros.mpc.planner import Planner
+from storm_ros.mpc.settings import CollisionSettings, MPPISettings
+from storm_ros.sim.cell import SimulatedCell
+
+GOAL = load_goals()[0]
+"""Between the obstacles, 0.35 m from the ready pose (the collision costs are off here and
+the path is free)."""
+SECONDS = 4.0
+
+
+def reach(robot, goal, latency: float, delay: float) -> dict:
+    """Run SECONDS of closed loop; return the EE distance to the goal per tick and counters."""
+    settings = dataclasses.replace(MPPISettings.defaults(), num_particles=200)
+    collision = dataclasses.replace(CollisionSettings.defaults(), self_collision_model='none',
+                                    scene_collision_mode='off')
+    planner = Planner(settings, collision, robot)
+    planner.controller.set_goal(goal['position'], goal['orientation'])
+    cell = SimulatedCell.from_files(robot)
+    cell.latency = latency
+    qdd, distance = np.zeros(robot.dof), []
+    for _ in range(round(SECONDS / settings.control_period)):
+        stamp = cell.time
+        q, qd = cell.simulator.measure()
+        plan = planner.step(stamp, q, qd, qdd, delay)
+        qdd = plan.qdd
+        cell.submit(plan.command(stamp))
+        for _ in range(cell.steps_per_tick):
+            cell.step()
+        position, _ = planner.ee_pose(cell.simulator.arm_position)
+        distance.append(np.linalg.norm(position - goal['position']))
+    return {'distance': np.array(distance), **cell.counters}
+
+
+@pytest.mark.parametrize('latency', [0.06, 0.12])
+def test_compensated_delay_reaches_the_goal(robot, one_thread, latency):
+    run = reach(robot, GOAL, latency, delay=latency)
+    assert run['distance'][-1] < 2e-3, f'{1e3 * run["distance"][-1]:.2f} mm'
+    assert run['rejected'] == 0 and run['limit_violation'] == 0
+    assert run['obstacle_contact'] == 0 and run['self_contact'] == 0
+
+
+def test_without_compensation_a_latency_of_120_ms_fails(robot, one_thread):
+    run = reach(robot, GOAL, 0.12, delay=0.0)
+    print(f'uncompensated: final {1e3 * run["distance"][-1]:.1f} mm, {run["rejected"]} '
+          f'commands rejected, {run["limit_violation"]} steps beyond the limits')
+    assert run['distance'][-1] > 0.05, 'far from the goal'
+    assert run['rejected'] > 0 or run['limit_violation'] > 0
