@@ -19,6 +19,10 @@ import time
 from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor
 from storm_ros.data import load_yaml
+from storm_ros.settings import parameter_file_values
+
+REALTIME_FILE = 'config/realtime.yaml'
+"""Overrides of a realtime run on a CPU-only machine (fewer particles)."""
 
 
 @dataclass
@@ -93,7 +97,9 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     domain = args.domain_id if args.domain_id is not None else random.randint(1, 200)
     bag = args.bag or datetime.now().strftime('bags/demo_%Y%m%d_%H%M%S')
-    cell = Cell(domain, lockstep=args.lockstep, bag=bag)
+    parameters = {} if args.lockstep else {
+        'mppi_planner': parameter_file_values(REALTIME_FILE, 'mppi_planner')}
+    cell = Cell(domain, lockstep=args.lockstep, parameters=parameters, bag=bag)
     print(f'cell started (ROS_DOMAIN_ID={domain}, {"lockstep" if args.lockstep else "realtime"}'
           f'), logs in {cell.log_dir}, recording to {bag}')
     monitor = CellMonitor(domain)
