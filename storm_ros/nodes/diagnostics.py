@@ -17,18 +17,36 @@ from storm_ros.nodes.qos import RELIABLE
 DIAGNOSTICS_TOPIC = '/diagnostics'
 
 
+class LogThrottle:
+    """Let one log line per kind through per ``period`` (s); count the ones held back."""
+
+    def __init__(self, period: float = 1.0, clock=time.monotonic):
+        self.period = period
+        self.clock = clock
+        self._last: dict[str, float] = {}
+        self._held: dict[str, int] = {}
+
+    def admit(self, kind: str) -> str | None:
+        """Return None to hold a line of ``kind`` back, else a suffix naming those held."""
+        now = self.clock()
+        if now - self._last.get(kind, -float('inf')) < self.period:
+            self._held[kind] = self._held.get(kind, 0) + 1
+            return None
+        self._last[kind] = now
+        held = self._held.pop(kind, 0)
+        return f' ({held} more since the last report)' if held else ''
+
+
 class FaultReporter:
     """Counters, throttled fault logs and the periodic diagnostic status of one node."""
 
     def __init__(self, node: Node, period: float = 1.0):
         """Log each fault kind at most once per ``period`` (s); publish every ``period``."""
         self._node = node
-        self._period = period
         self._counters: dict[str, int] = {}
         self._faults: dict[str, int] = {}
         self._rejected: dict[str, bool] = {}
-        self._last_log: dict[str, float] = {}
-        self._unlogged: dict[str, int] = {}
+        self._throttle = LogThrottle(period)
         self._recent: set[str] = set()
         self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, RELIABLE)
         self._timer = node.create_timer(period, self.publish,
@@ -52,18 +70,14 @@ class FaultReporter:
         self._faults[kind] = self._faults.get(kind, 0) + 1
         self._rejected[kind] = rejected
         self._recent.add(kind)
-        now = time.monotonic()
-        if now - self._last_log.get(kind, -float('inf')) < self._period:
-            self._unlogged[kind] = self._unlogged.get(kind, 0) + 1
+        suffix = self._throttle.admit(kind)
+        if suffix is None:
             return
-        skipped = self._unlogged.pop(kind, 0)
-        suffix = f' ({skipped} more since the last report)' if skipped else ''
         logger = self._node.get_logger()
         if rejected:  # one call site per severity: rclpy refuses to change it at a call site
             logger.error(f'{kind}: {reason}{suffix}')
         else:
             logger.warning(f'{kind}: {reason}{suffix}')
-        self._last_log[kind] = now
 
     def publish(self) -> None:
         """Publish the counters: WARN naming the fault kinds seen since the last status, or OK."""

@@ -86,7 +86,6 @@ class PlannerNodeSettings:
     delay_compensation: str = setting("plan for this long after the state's stamp: 'auto' (a "
                                       'high percentile of the measured latency), '
                                       "'off', or seconds")
-
     adaptive_particles: bool = setting('rate governor: lower num_particles (not below '
                                        'min_particles) while a plan takes longer than the '
                                        'control period, raise it back when there is time')
@@ -112,7 +111,7 @@ class MPPIPlannerNode(Node):
         self.names = self.robot.joint_names
         self.reporter = FaultReporter(self)
         self.options = SettingsParameters(self, PlannerNodeSettings.defaults(),
-                                          on_change=self._on_options)
+                                          on_change=self._on_mppi_settings)
         self.mppi = SettingsParameters(self, MPPISettings.defaults(),
                                        on_change=self._on_mppi_settings)
         self.collision = SettingsParameters(self, CollisionSettings.defaults(),
@@ -177,14 +176,10 @@ class MPPIPlannerNode(Node):
             return settings
         return dataclasses.replace(settings, num_particles=self.governor.count)
 
-    def _on_mppi_settings(self, settings: MPPISettings) -> None:
-        self.governor.configure(self.options.current.min_particles, settings.num_particles,
-                                settings.control_period)
-        self._accepted(self.worker.update_settings(settings=self._worker_settings()))
-
-    def _on_options(self, options: PlannerNodeSettings) -> None:
+    def _on_mppi_settings(self, _settings=None) -> None:
+        """Send the MPPI settings to the worker (also after a governor option changed)."""
         settings = self.mppi.current
-        self.governor.configure(options.min_particles, settings.num_particles,
+        self.governor.configure(self.options.current.min_particles, settings.num_particles,
                                 settings.control_period)
         self._accepted(self.worker.update_settings(settings=self._worker_settings()))
 

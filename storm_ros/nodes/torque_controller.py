@@ -55,6 +55,7 @@ from std_srvs.srv import Trigger
 from storm_ros.camera import CameraSettings, load_camera_settings
 from storm_ros.control.controller import (
     ACCEPTED, ControllerSettings, HOLDING, STALE, TRACKING)
+from storm_ros.nodes.diagnostics import LogThrottle
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import seconds_to_stamp, trajectory_to_command, xyz_to_cloud
 from storm_ros.nodes.parameters import SettingsParameters
@@ -115,6 +116,7 @@ class TorqueControllerNode(Node):
         self.robot = RobotModel.load()
         self._actions = queue.SimpleQueue()
         self._stop = threading.Event()
+        self._transition_logs = LogThrottle()
         self._declare_parameters()
         self.settings = self._node_params.current
         simulator_settings = self._sim_params.current
@@ -206,7 +208,11 @@ class TorqueControllerNode(Node):
                     self._depth_params.current)
 
     def _on_transition(self, state: str, message: str) -> None:
-        text = f'watchdog {state}: {message}'
+        """Log a watchdog transition; at most one per second of each state and cause."""
+        suffix = self._transition_logs.admit(f'{state} {message.split(":")[0]}')
+        if suffix is None:
+            return
+        text = f'watchdog {state}: {message}{suffix}'
         if state == TRACKING:
             self.get_logger().info(text)
         else:
@@ -306,7 +312,7 @@ class TorqueControllerNode(Node):
         Count the commands received so far that were accepted or merely stale.
 
         A stale one ends planner-absent mode too: at wall-clock pace a planner
-        slower than command_timeout only ever delivers stale commands.
+        slower than trajectory_timeout only ever delivers stale commands.
         """
         return self.cell.counters[ACCEPTED] + self.cell.counters[STALE]
 
