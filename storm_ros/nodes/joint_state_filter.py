@@ -7,9 +7,9 @@ published from the input callback (so the lockstep simulator never waits on
 it), with the input's header stamp and the joints in the model's order: the
 planner and the point-cloud filter read 100 Hz, not the 1 kHz stream. The
 latest /storm/command trajectory, sampled at the previous measurement's
-stamp, gives the acceleration of the prediction. Rejected input (missing or unknown joints,
-NaN, non-increasing stamps, bad commands) costs one log line per kind per
-second and shows in /diagnostics; the estimate stays as it was. A message
+stamp, gives the acceleration of the prediction. Rejected input (missing or
+unknown joints, NaN, non-increasing stamps, bad commands) costs one log line
+per kind per second and shows in /diagnostics; the estimate stays as it was. A message
 with exactly the last accepted stamp is the lockstep simulator re-sending a
 tick's state (its first may have gone out before every subscriber matched):
 the last output goes out again.
