@@ -42,7 +42,8 @@ def reach(robot, goal, latency: float, delay: float) -> dict:
             cell.step()
         position, _ = planner.ee_pose(cell.simulator.arm_position)
         distance.append(np.linalg.norm(position - goal['position']))
-    return {'distance': np.array(distance), **cell.counters}
+    return {'distance': np.array(distance), 'start_errors': np.array(cell.start_errors),
+            **cell.counters}
 
 
 @pytest.mark.parametrize('latency', [0.06, 0.12])
@@ -51,11 +52,16 @@ def test_compensated_delay_reaches_the_goal(robot, one_thread, latency):
     assert run['distance'][-1] < 2e-3, f'{1e3 * run["distance"][-1]:.2f} mm'
     assert run['rejected'] == 0 and run['limit_violation'] == 0
     assert run['obstacle_contact'] == 0 and run['self_contact'] == 0
+    errors = run['start_errors']
+    print(f'latency {latency} s: start error median {1e6 * np.median(errors):.0f} um, '
+          f'p95 {1e6 * np.percentile(errors, 95):.0f} um')
+    assert np.percentile(errors, 95) < 1e-3, 'each plan starts where the arm is'
 
 
 def test_without_compensation_a_latency_of_120_ms_fails(robot, one_thread):
     run = reach(robot, GOAL, 0.12, delay=0.0)
     print(f'uncompensated: final {1e3 * run["distance"][-1]:.1f} mm, {run["rejected"]} '
-          f'commands rejected, {run["limit_violation"]} steps beyond the limits')
+          f'commands rejected, {run["limit_violation"]} steps beyond the limits, start error '
+          f'median {1e3 * np.median(run["start_errors"]):.1f} mm')
     assert run['distance'][-1] > 0.05, 'far from the goal'
     assert run['rejected'] > 0 or run['limit_violation'] > 0

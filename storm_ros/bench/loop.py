@@ -71,7 +71,9 @@ def run(args) -> None:
                   f'median {planner.get("latency_median_ms", "n/a")} ms '
                   f'p95 {planner.get("latency_p95_ms", "n/a")} ms  real-time factor '
                   f'{controller.get("real_time_factor", "n/a")}  start delay '
-                  f'{planner.get("start_delay_ms", "n/a")} ms', flush=True)
+                  f'{planner.get("start_delay_ms", "n/a")} ms, start error median '
+                  f'{controller.get("start_error_median_mm", "n/a")} mm p95 '
+                  f'{controller.get("start_error_p95_mm", "n/a")} mm', flush=True)
             plumbing = sum(v for k, v in shares.items() if k != 'mppi_planner child')
             print('    CPU % of one core: ' + ', '.join(
                 f'{name} {100 * share:.0f}' for name, share in shares.items())

@@ -388,12 +388,21 @@ class TorqueControllerNode(Node):
         self._cloud_pub.publish(msg)
 
     def _latency_values(self) -> dict:
-        """Return median/p95 of state stamp -> command received (sim time; wall in realtime)."""
-        latency = np.array(self._command_latency) * 1e3
-        if not len(latency):
-            return {}
-        return {'command_latency_median_ms': f'{np.median(latency):.2f}',
-                'command_latency_p95_ms': f'{np.percentile(latency, 95):.2f}'}
+        """
+        Return median/p95 of the command latency and of the start error.
+
+        Latency: state stamp -> command received (sim time; wall in realtime).
+        Start error: end effector at a trajectory's first point against the
+        arm's when it takes over (SimulatedCell.start_errors).
+        """
+        values = {}
+        for name, samples in (('command_latency_%s_ms', self._command_latency),
+                              ('start_error_%s_mm', self.cell.start_errors)):
+            if samples:
+                samples = np.array(samples) * 1e3
+                values[name % 'median'] = f'{np.median(samples):.2f}'
+                values[name % 'p95'] = f'{np.percentile(samples, 95):.2f}'
+        return values
 
     def _ball_values(self) -> dict:
         if not self._has_ball:

@@ -27,9 +27,12 @@ from storm_ros.sim.model import PHYSICS_TIMESTEP
 from storm_ros.sim.scene import Scene
 from storm_ros.sim.simulator import (
     ContactCounts, parse_configuration, Simulator, SimulatorSettings)
+import torch
 
 PARAMETER_FILE = 'config/torque_controller.yaml'
 STEP_COUNTERS = ('obstacle_contact', 'self_contact', 'limit_violation')
+START_ERRORS = 200
+"""Takeovers whose start error the cell keeps (the diagnostics' window)."""
 """Counters of physics steps (the rest count commands)."""
 NODE_NAME = 'torque_controller'
 
@@ -43,6 +46,9 @@ class SimulatedCell:
     ('obstacle_contact', 'self_contact') and those with a joint outside its
     position or velocity limits ('limit_violation'); ``ball_off_tray_steps`` the steps
     with the ball (if the scene has one) off the tray since the last reset.
+    ``start_errors`` holds, for the latest trajectories taken over, the distance
+    (m) between the end effector at their first point's desired q and the
+    arm's at that moment: the error of the planner's predicted start state.
     """
 
     def __init__(self, robot: RobotModel, scene: Scene, simulator_settings: SimulatorSettings,
@@ -63,6 +69,8 @@ class SimulatedCell:
         self.contacts = ContactCounts(0, 0)
         self._has_ball = scene.ball is not None
         self.latency = 0.0
+        self.start_errors = deque(maxlen=START_ERRORS)
+        self._kinematics = robot.kinematics(dtype=torch.float64)
         self.reset()
 
     @classmethod
@@ -158,6 +166,7 @@ class SimulatedCell:
         self.contacts = self.simulator.contacts()
         self.ball_off_tray_steps = 0
         self._received_stamp = -math.inf
+        self._followed = None  # the command of the last step, to see takeovers
         self._in_transit = deque()  # (delivery step, command), in order of receipt
 
     def step(self) -> None:
@@ -167,6 +176,11 @@ class SimulatedCell:
             self._deliver(self._in_transit.popleft()[1])
         tau = self.controller.compute(self.time, sim.arm_position, sim.arm_velocity,
                                       sim.mass_matrix(), sim.bias())
+        followed = self.controller.command
+        if followed is not self._followed and followed is not None:
+            self.start_errors.append(self._ee_distance(followed.desired(self.time)[0],
+                                                       sim.arm_position))
+        self._followed = followed
         sim.step(tau)
         self.contacts = sim.contacts()
         self.counters['obstacle_contact'] += self.contacts.obstacle > 0
@@ -177,6 +191,12 @@ class SimulatedCell:
             and np.all(np.abs(sim.arm_velocity) <= limits.velocity))
         if self._has_ball:
             self.ball_off_tray_steps += not sim.ball_on_tray()
+
+    def _ee_distance(self, q_a, q_b) -> float:
+        """Return the distance (m) between the end effector at q_a and at q_b (n,) each."""
+        ee = self._kinematics(torch.as_tensor(np.stack([q_a, q_b])), jacobian=False,
+                              spheres=False).ee_position
+        return float(torch.linalg.norm(ee[0] - ee[1]))
 
     def render(self) -> DepthFrame:
         """Render the depth camera at the current state."""
