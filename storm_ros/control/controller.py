@@ -25,7 +25,7 @@ command, reset), never per tick.
 from dataclasses import dataclass
 
 import numpy as np
-from storm_ros.control.reference import BrakingReference, JointCommand
+from storm_ros.control.reference import BrakingReference, JointCommand, newest_due
 from storm_ros.robot.model import JointLimits
 from storm_ros.settings import setting
 
@@ -158,11 +158,11 @@ class TorqueController:
 
     def _take_over(self, time: float) -> None:
         """Hold the newest pending command whose first point is due; drop the older ones."""
-        due = [i for i, c in enumerate(self.pending) if c.start <= time + TIME_TOLERANCE]
-        if not due:
+        index = newest_due(self.pending, time)
+        if index is None:
             return
-        command = self.pending[due[-1]]
-        del self.pending[:due[-1] + 1]
+        command = self.pending[index]
+        del self.pending[:index + 1]
         if self._expired(time, command):
             return
         self.command = command

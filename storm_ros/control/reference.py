@@ -69,15 +69,21 @@ class JointCommand:
                 self.velocity[i] + dt * qdd, qdd)
 
 
+def newest_due(commands, t: float) -> int | None:
+    """Return the index of the newest of ``commands`` (in order accepted) due at t (s), or None."""
+    due = [i for i, c in enumerate(commands) if c.start <= t + 1e-9]
+    return due[-1] if due else None
+
+
 def followed(commands, t: float) -> JointCommand:
     """
     Return the command that drives the arm at t (s) among ``commands`` (in order accepted).
 
-    The newest whose first point is due, as the torque controller takes them
-    over; before any is due, the oldest.
+    The ``newest_due``, as the torque controller takes them over; before any
+    is due, the oldest.
     """
-    due = [c for c in commands if c.start <= t + 1e-9]
-    return due[-1] if due else commands[0]
+    index = newest_due(commands, t)
+    return commands[0 if index is None else index]
 
 
 def integrate_followed(commands, position, velocity, t0: float, t1: float):
@@ -88,7 +94,7 @@ def integrate_followed(commands, position, velocity, t0: float, t1: float):
     the ``followed`` one's acceleration is applied to the given start state,
     constant between knots.
     """
-    knots = {t for c in commands for t in (c.start, *c.times) if t0 < t < t1}
+    knots = {t for c in commands for t in c.times if t0 < t < t1}
     edges = [t0, *sorted(knots), t1]
     q, qd = np.array(position, float), np.array(velocity, float)
     for a, b in zip(edges[:-1], edges[1:]):

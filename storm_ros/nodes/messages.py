@@ -19,14 +19,17 @@ def stamp_to_seconds(stamp: Time) -> float:
     return stamp.sec + stamp.nanosec * 1e-9
 
 
-def seconds_to_stamp(seconds: float) -> Time:
+def _sec_nanosec(seconds: float) -> dict:
     nanoseconds = int(round(seconds * 1e9))
-    return Time(sec=nanoseconds // 1_000_000_000, nanosec=nanoseconds % 1_000_000_000)
+    return {'sec': nanoseconds // 1_000_000_000, 'nanosec': nanoseconds % 1_000_000_000}
+
+
+def seconds_to_stamp(seconds: float) -> Time:
+    return Time(**_sec_nanosec(seconds))
 
 
 def seconds_to_duration(seconds: float) -> Duration:
-    nanoseconds = int(round(seconds * 1e9))
-    return Duration(sec=nanoseconds // 1_000_000_000, nanosec=nanoseconds % 1_000_000_000)
+    return Duration(**_sec_nanosec(seconds))
 
 
 def trajectory_to_command(msg: JointTrajectory, names: list[str]) -> JointCommand:

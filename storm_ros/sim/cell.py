@@ -31,9 +31,9 @@ import torch
 
 PARAMETER_FILE = 'config/torque_controller.yaml'
 STEP_COUNTERS = ('obstacle_contact', 'self_contact', 'limit_violation')
+"""Counters of physics steps (the rest count commands)."""
 START_ERRORS = 200
 """Takeovers whose start error the cell keeps (the diagnostics' window)."""
-"""Counters of physics steps (the rest count commands)."""
 NODE_NAME = 'torque_controller'
 
 
