@@ -318,10 +318,12 @@ def test_bad_command_brakes_with_one_log_line(cell, robot, fault):
 
 def test_reset_service_puts_the_arm_back(cell, robot):
     node, planner = cell
+    # Long timeout first: a test-process stall over 0.2 s during the ramp would start a
+    # planner-absent phase, in which the clock never stands still without commands.
+    planner.set_parameter('lockstep_timeout', 60.0)
     planner.ramp_first_joint(0.3)
     assert np.abs(np.array(planner.states[-1].position) - robot.ready).max() > 0.1
     planner.reference = None
-    planner.set_parameter('lockstep_timeout', 60.0)
     # The tick the cell waits at: from /clock, since the newest received joint state may
     # be older (best effort), and a late pre-reset state would then pass for the reset's.
     before = planner.wait_for_standstill()
