@@ -16,3 +16,7 @@ bag_recorder:
     discovery_period: 0.5
     # Subscription queue depth: messages kept while the callback falls behind.
     queue_depth: 1000
+    # Longest time a received message waits in memory before it goes to the file
+    # (s, steady time): MCAP chunk closed, file buffer emptied / sqlite3 committed.
+    # A kill -9 loses at most this much; SIGINT / SIGTERM lose nothing.
+    flush_period: 1.0

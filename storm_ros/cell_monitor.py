@@ -23,6 +23,7 @@ from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 from storm_ros.collision.clearance import Clearance
+from storm_ros.nodes.diagnostics import SILENT_KEY
 from storm_ros.nodes.messages import arrays_to_pose, pose_to_arrays, stamp_to_seconds
 from storm_ros.nodes.qos import RELIABLE
 from storm_ros.robot.model import RobotModel
@@ -44,6 +45,7 @@ class CellMonitor:
         self._clearance: list[tuple[float, float]] = []
         self._commands: list[tuple[float, np.ndarray]] = []
         self.diagnostics: dict[str, dict[str, str]] = {}
+        self._loss_reports: list[tuple[float, str, str]] = []
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=domain_id)
         self.node = rclpy.create_node('cell_monitor', context=self.context)
@@ -84,9 +86,12 @@ class CellMonitor:
             self._commands.append((stamp, q))
 
     def _on_diagnostics(self, msg: DiagnosticArray) -> None:
+        now = time.monotonic()
         with self._lock:
             for status in msg.status:
                 self.diagnostics[status.name] = {kv.key: kv.value for kv in status.values}
+                self._loss_reports += [(now, status.name, kv.key[len(SILENT_KEY):])
+                                       for kv in status.values if kv.key.startswith(SILENT_KEY)]
 
     def sim_time(self) -> float:
         with self._lock:
@@ -193,6 +198,20 @@ class CellMonitor:
         with self._lock:
             return next((dict(values) for name, values in self.diagnostics.items()
                          if name.endswith(name_suffix)), {})
+
+    def losses_reported(self, since: float) -> dict[tuple[str, str], float]:
+        """
+        Return the inputs reported lost after ``since`` (monotonic s) and when, first.
+
+        Keys: (diagnostic status name, e.g. '/mppi_planner', topic); values:
+        monotonic time (s) of the first status naming the topic silent.
+        """
+        first = {}
+        with self._lock:
+            for stamp, name, topic in self._loss_reports:
+                if stamp >= since:
+                    first.setdefault((name, topic), stamp)
+        return first
 
     def planner_latency(self) -> str:
         """Return the planner's reported latency 'median / p95 ms'."""

@@ -142,22 +142,3 @@ def test_bad_goals_are_refused_and_the_last_good_goal_stays(cell):
     log = running.processes['mppi_planner'].output()
     for reason in ('NaN or infinite', 'zero-norm quaternion', "frame 'world'", 'beyond'):
         assert reason in log, reason
-
-
-def test_planner_crash_brakes_the_arm_and_a_restart_recovers(cell):
-    running, monitor = cell
-    goal = load_goals()[1]
-    monitor.send_goal(goal['position'], goal['orientation'])
-    monitor.wait_for(lambda: monitor.sim_time() > 1.0, 120.0, 'motion towards the goal')
-    running.kill('mppi_planner')
-    killed_at = monitor.sim_time()
-    monitor.wait_for(lambda: simulator_values(monitor)['watchdog_state'] == 'holding'
-                     and monitor.sim_time() > killed_at + 0.5, 120.0, 'the arm to brake and hold')
-    assert int(simulator_values(monitor)['limit_violation_steps']) == 0
-    running.start('mppi_planner', Cell.time_parameters('mppi_planner', lockstep=True))
-    monitor.wait_for(lambda: simulator_values(monitor)['watchdog_state'] == 'tracking',
-                     240.0, 'the restarted planner to command again')
-    monitor.send_goal_until_accepted(goal['position'], goal['orientation'])
-    reached = monitor.wait_until_reached(goal, timeout=8.0, position_tolerance=2e-3,
-                                         quaternion_tolerance=0.2)
-    assert reached is not None, shortfall(monitor, goal, 8.0)

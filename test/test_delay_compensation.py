@@ -68,3 +68,13 @@ def test_a_deviating_arm_is_moved_on_with_the_executed_accelerations(robot):
     np.testing.assert_allclose(predicted.q, fine_q, atol=1e-6)
     np.testing.assert_allclose(predicted.qd, fine_qd, atol=1e-6)
     np.testing.assert_allclose(predicted.qdd, sent[1].desired(1.04 + delay)[2])
+
+
+def test_after_a_clock_restart_the_plan_starts_from_the_measured_state(robot):
+    planner, _ = planner_with_two_plans(robot)
+    planner.restart()
+    q, zeros = robot.ready + 0.1, np.zeros(robot.dof)
+    predicted = planner.predict(0.0, q, zeros, zeros, 0.05)
+    np.testing.assert_allclose(predicted.q, q)
+    plan = planner.step(0.0, q, zeros, zeros, 0.05)
+    assert plan.time == pytest.approx(0.05) and len(planner.sent) == 1

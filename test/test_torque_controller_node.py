@@ -14,6 +14,7 @@ from sensor_msgs.msg import JointState, PointCloud2
 from std_srvs.srv import Trigger
 from storm_ros.camera import load_camera_settings
 from storm_ros.cell import NodeProcess
+from storm_ros.nodes.diagnostics import LogThrottle
 from storm_ros.nodes.messages import cloud_to_xyz, seconds_to_stamp, stamp_to_seconds
 from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
 from storm_ros.settings import parameter_file_values
@@ -283,6 +284,8 @@ def brake_lines(node) -> list[str]:
 @pytest.mark.parametrize('fault', ['nan', 'names'])
 def test_bad_command_brakes_with_one_log_line(cell, robot, fault):
     node, planner = cell
+    # The brake line of the previous case has the same kind: wait out its throttle period.
+    time.sleep(LogThrottle().period)
     before = len(brake_lines(node))
     planner.ramp_first_joint(0.2)
 

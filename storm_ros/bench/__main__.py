@@ -12,6 +12,7 @@ BENCHMARKS = {
     'scene': 'scene distance grid: build time and sphere queries, nearest vs trilinear',
     'loop': 'the whole cell in realtime: planner rate, command latency, particles at 100 Hz',
     'recorder': 'bag_recorder during the realtime demo: messages received, written, lost',
+    'starvation': 'the realtime cell while a busy process takes one core for 10 s mid-motion',
 }
 
 
@@ -22,7 +23,7 @@ def main(argv=None) -> None:
         module = importlib.import_module(f'storm_ros.bench.{name}')
         module.add_arguments(commands.add_parser(name, help=summary, description=summary))
     args = parser.parse_args(argv)
-    importlib.import_module(f'storm_ros.bench.{args.name}').run(args)
+    raise SystemExit(importlib.import_module(f'storm_ros.bench.{args.name}').run(args))
 
 
 if __name__ == '__main__':

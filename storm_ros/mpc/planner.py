@@ -120,6 +120,12 @@ class Planner:
         position = position + velocity * (stamp - measured_at)
         ball.set_state(rotation.T @ (position - origin), rotation.T @ velocity)
 
+    def restart(self) -> None:
+        """Forget the plans sent and the warm start: the clock of the stamps began again."""
+        self.controller.reset()
+        self.sent.clear()
+        self.ball = None
+
     def predict(self, stamp: float, q, qd, qdd, delay: float) -> RobotState:
         """
         Return the start state (n,) each for stamp + delay (s) from the one at ``stamp``.

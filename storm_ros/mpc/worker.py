@@ -124,6 +124,16 @@ class PlannerWorker:
     def alive(self) -> bool:
         return self.process.is_alive()
 
+    @property
+    def last_request(self) -> int:
+        """Return the seq of the newest plan asked for (0 before the first)."""
+        with self._lock:
+            return self._seq
+
+    def restart(self) -> None:
+        """Start the optimiser afresh before the next step (``Planner.restart``)."""
+        self._send(('restart',))
+
     def set_goal(self, position, quaternion_xyzw) -> None:
         self._send(('goal', [float(v) for v in position], [float(v) for v in quaternion_xyzw]))
 
@@ -253,6 +263,9 @@ def _handle(planner, shared, message, settings_cls, collision_cls, version):
         return None
     if kind == 'ball':
         planner.set_ball(*message[1:])
+        return None
+    if kind == 'restart':
+        planner.restart()
         return None
     if kind == 'settings':
         _, version[0], settings, collision = message

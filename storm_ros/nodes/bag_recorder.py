@@ -7,8 +7,11 @@ start after the recorder are recorded too. The subscription's QoS follows the
 publishers (reliable / transient-local only if every publisher offers it), and
 their offered QoS goes into the bag. Messages are stamped with their receive
 time on the node's clock (``use_sim_time`` works). SIGINT or SIGTERM closes
-the bag, complete. An output folder that exists already is refused: the node
-exits with one error line instead of touching it.
+the bag, complete. Every ``flush_period`` the messages received so far go to
+the operating system, so a ``kill -9`` loses at most the last period (the bag
+then needs ``python -m storm_ros.bag.repair``). An output folder that exists
+already or cannot be created, or a disk that fills, ends the node with one
+error line and exit code 1; what was written stays repairable.
 """
 
 from dataclasses import dataclass
@@ -44,6 +47,9 @@ class BagRecorderSettings:
     discovery_period: float = setting('period of the search for topics not yet recorded (s)',
                                       0.01, 60.0, read_only=True)
     queue_depth: int = setting('subscription queue depth', 1, 100000, read_only=True)
+    flush_period: float = setting('longest time a received message waits in memory before '
+                                  'it goes to the file, what a kill -9 loses (s)',
+                                  0.01, 60.0, read_only=True)
 
     @classmethod
     def defaults(cls) -> 'BagRecorderSettings':
@@ -96,14 +102,18 @@ class BagRecorderNode(Node):
                                     self.settings.storage)
         self.reporter = FaultReporter(self)
         self._refused: set[str] = set()
+        self._failure: BagError | None = None
         self.get_logger().info(f'recording to {self.recorder.path}')
         self._discover()
-        self.create_timer(self.settings.discovery_period, self._discover,
-                          clock=Clock(clock_type=ClockType.STEADY_TIME))
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(self.settings.discovery_period, self._discover, clock=steady)
+        self.create_timer(self.settings.flush_period, self._flush, clock=steady)
 
     def _discover(self) -> None:
-        """Subscribe to every requested topic that has publishers now."""
+        """Subscribe to every requested topic that has publishers now (the bag still open)."""
         for topic in self.settings.topics:
+            if not self.recorder.is_open:
+                return
             if self.recorder.recording(topic) or topic in self._refused:
                 continue
             publishers = self.get_publishers_info_by_topic(topic)
@@ -119,17 +129,45 @@ class BagRecorderNode(Node):
                     message_class(types[0]), topic, partial(self._on_message, topic),
                     subscription_qos(offered, self.settings.queue_depth), raw=True)
             except (BagError, ImportError, AttributeError) as exc:
+                if not self.recorder.is_open:  # the disk failed
+                    self._stop(exc)
+                    return
                 self._refused.add(topic)
                 self.reporter.fault('topic', f'not recording {topic}: {exc}')
                 continue
             self.get_logger().info(f'recording {topic} ({types[0]})')
 
     def _on_message(self, topic: str, data: bytes) -> None:
-        self.recorder.write(topic, self.get_clock().now().nanoseconds, data)
-        self.reporter.count(topic)
+        if self._record(self.recorder.write, topic, self.get_clock().now().nanoseconds, data):
+            self.reporter.count(topic)
+
+    def _flush(self) -> None:
+        self._record(self.recorder.flush)
+
+    def _record(self, call, *args) -> bool:
+        """
+        Call a recorder method unless the bag failed; return whether it succeeded.
+
+        A BagError (the disk failed) ends the spin.
+        """
+        if not self.recorder.is_open:
+            return False
+        try:
+            call(*args)
+        except BagError as exc:
+            self._stop(exc)
+            return False
+        return True
+
+    def _stop(self, failure: BagError) -> None:
+        """End the spin after the disk failed; ``close`` raises the failure for main."""
+        self._failure = failure
+        self.context.try_shutdown()
 
     def close(self) -> None:
-        """Close the bag (metadata written: complete and readable)."""
+        """Close the bag (metadata written: complete and readable); raise a write failure."""
+        if self._failure is not None:
+            raise self._failure
         self.recorder.close()
         total = sum(self.recorder.counts.values())
         self.get_logger().info(f'bag {self.recorder.path} closed: {total} messages on '
@@ -137,7 +175,7 @@ class BagRecorderNode(Node):
 
 
 def main(args=None) -> None:
-    """Run the bag_recorder node until SIGINT/SIGTERM; exit 1 if the bag cannot be made."""
+    """Run the bag_recorder node until SIGINT/SIGTERM; exit 1 if the bag cannot be written."""
     try:
         run_node(BagRecorderNode, args)
     except BagError as exc:

@@ -5,6 +5,9 @@ Every kind of fault (bad joint names, NaN, old stamp, ...) is counted; the
 first one of a kind is logged at once, later ones of the same kind at most
 once per period, with the number left unlogged in between. A steady-clock
 timer publishes the counters as one ``diagnostic_msgs/DiagnosticStatus``.
+Watched input topics that fall silent (their publisher died, or its clock
+stopped) are named in that status within INPUT_TIMEOUT + INPUT_CHECK_PERIOD
+of steady time, and again when they come back.
 """
 
 import time
@@ -15,6 +18,16 @@ from rclpy.node import Node
 from storm_ros.nodes.qos import RELIABLE
 
 DIAGNOSTICS_TOPIC = '/diagnostics'
+INPUT_TIMEOUT = 0.5
+"""Steady time (s) without a message after which a watched input counts as lost.
+
+The slowest healthy stream is a lockstep cell's 100 Hz state: one tick per
+planner step, about 0.05-0.2 s of wall time here.
+"""
+INPUT_CHECK_PERIOD = 0.1
+"""Period (s, steady) of the check for lost inputs."""
+SILENT_KEY = 'silent_s: '
+"""Prefix of the status value that names a lost input (the value: seconds of silence)."""
 
 
 class LogThrottle:
@@ -37,6 +50,43 @@ class LogThrottle:
         return f' ({held} more since the last report)' if held else ''
 
 
+class InputWatch:
+    """
+    The steady time of the last message on each watched input, and which fell silent.
+
+    An input is watched from its first message on (a node may start before its
+    sources); it is lost once ``timeout`` s pass without another.
+    """
+
+    def __init__(self, timeout: float = INPUT_TIMEOUT, clock=time.monotonic):
+        self.timeout = timeout
+        self.clock = clock
+        self._heard: dict[str, float] = {}
+        self.lost: dict[str, float] = {}
+        """Lost inputs: topic -> steady time (s) of its last message."""
+
+    def heard(self, topic: str) -> float | None:
+        """Note a message on ``topic``; return how long it had been lost (s), else None."""
+        now = self.clock()
+        self._heard[topic] = now
+        last = self.lost.pop(topic, None)
+        return None if last is None else now - last
+
+    def newly_lost(self) -> list[str]:
+        """Return the inputs that fell silent since the last call (they join ``lost``)."""
+        now = self.clock()
+        found = [topic for topic, last in self._heard.items()
+                 if topic not in self.lost and now - last > self.timeout]
+        for topic in found:
+            self.lost[topic] = self._heard[topic]
+        return found
+
+    def silence(self) -> dict[str, float]:
+        """Return how long (s) each lost input has been silent."""
+        now = self.clock()
+        return {topic: now - last for topic, last in self.lost.items()}
+
+
 class FaultReporter:
     """Counters, throttled fault logs and the periodic diagnostic status of one node."""
 
@@ -48,13 +98,34 @@ class FaultReporter:
         self._rejected: dict[str, bool] = {}
         self._throttle = LogThrottle(period)
         self._recent: set[str] = set()
+        self._inputs = InputWatch()
         self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, RELIABLE)
-        self._timer = node.create_timer(period, self.publish,
-                                        clock=Clock(clock_type=ClockType.STEADY_TIME))
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._timer = node.create_timer(period, self.publish, clock=steady)
+        self._input_timer = node.create_timer(INPUT_CHECK_PERIOD, self._check_inputs,
+                                              clock=steady)
 
     def count(self, name: str, increment: int = 1) -> None:
         """Add to a plain counter (messages received, published, ...)."""
         self._counters[name] = self._counters.get(name, 0) + increment
+
+    def heard(self, topic: str) -> None:
+        """Note a message on a watched input ``topic``; say so if it had been lost."""
+        silent = self._inputs.heard(topic)
+        if silent is None:
+            return
+        suffix = self._throttle.admit(f'back {topic}')
+        if suffix is not None:
+            self._node.get_logger().info(f'{topic} is back after {silent:.1f} s{suffix}')
+        self.publish()
+
+    def _check_inputs(self) -> None:
+        lost = self._inputs.newly_lost()
+        for topic in lost:
+            self.fault(f'lost {topic}', f'no message for {self._inputs.timeout} s',
+                       rejected=False)
+        if lost:
+            self.publish()
 
     def faults(self, kind: str) -> int:
         """Return how many faults of ``kind`` were reported."""
@@ -80,16 +151,25 @@ class FaultReporter:
             logger.warning(f'{kind}: {reason}{suffix}')
 
     def publish(self) -> None:
-        """Publish the counters: WARN naming the fault kinds seen since the last status, or OK."""
+        """
+        Publish the counters: WARN naming lost inputs and recent fault kinds, or OK.
+
+        Each lost input is a value SILENT_KEY + topic: seconds since its last message.
+        """
         values = [KeyValue(key=key, value=str(n)) for key, n in self._counters.items()]
         values += [KeyValue(key=f'rejected: {kind}' if self._rejected[kind] else kind,
                             value=str(n)) for kind, n in self._faults.items()]
+        silence = self._inputs.silence()
+        values += [KeyValue(key=SILENT_KEY + topic, value=f'{seconds:.1f}')
+                   for topic, seconds in sorted(silence.items())]
         recent = sorted(self._recent)
         self._recent.clear()
+        parts = [f'{label}: ' + ', '.join(items) for label, items in
+                 (('lost', sorted(silence)), ('faults', recent)) if items]
         status = DiagnosticStatus(
-            level=DiagnosticStatus.WARN if recent else DiagnosticStatus.OK,
+            level=DiagnosticStatus.WARN if parts else DiagnosticStatus.OK,
             name=self._node.get_fully_qualified_name(),
-            message='faults: ' + ', '.join(recent) if recent else 'ok', values=values)
+            message='; '.join(parts) or 'ok', values=values)
         msg = DiagnosticArray(status=[status])
         msg.header.stamp = self._node.get_clock().now().to_msg()
         self._publisher.publish(msg)

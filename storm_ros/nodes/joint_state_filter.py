@@ -12,13 +12,16 @@ unknown joints, NaN, non-increasing stamps, bad commands) costs one log line
 per kind per second and shows in /diagnostics; the estimate stays as it was. A message
 with exactly the last accepted stamp is the lockstep simulator re-sending a
 tick's state (its first may have gone out before every subscriber matched):
-the last output goes out again.
+the last output goes out again. When the clock goes back (the simulator
+restarted) the filter forgets its estimate and command and starts afresh.
+Silence on either input is reported in /diagnostics.
 """
 
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from storm_ros.estimation.joint_state_filter import (
     JointStateFilterSettings, PredictiveEmaFilter, StampError)
+from storm_ros.nodes.clock_reset import on_clock_reset
 from storm_ros.nodes.diagnostics import FaultReporter
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import (
@@ -40,18 +43,24 @@ class JointStateFilterNode(Node):
                                              on_change=self._on_settings)
         self.filter = PredictiveEmaFilter(self.parameters.current, len(self.names))
         self.reporter = FaultReporter(self)
-        self._last_output = None
-        self._command = None
-        self._publish_due = Periodic()
+        self._forget()
+        self._clock_reset = on_clock_reset(self, lambda *_: self._forget())
         self.publisher = self.create_publisher(JointState, '/storm/joint_states_filtered', SENSOR)
         self.create_subscription(JointState, '/joint_states', self._on_joint_state, SENSOR)
         self.create_subscription(JointTrajectory, '/storm/command', self._on_command, RELIABLE)
+
+    def _forget(self) -> None:
+        self.filter.clear()
+        self._last_output = None
+        self._command = None
+        self._publish_due = Periodic()
 
     def _on_settings(self, settings: JointStateFilterSettings) -> None:
         self.filter.settings = settings
 
     def _on_joint_state(self, msg: JointState) -> None:
         self.reporter.count('received')
+        self.reporter.heard('/joint_states')
         if self._last_output is not None and msg.header.stamp == self._last_output.header.stamp:
             self.publisher.publish(self._last_output)
             self.reporter.count('repeated')
@@ -87,6 +96,7 @@ class JointStateFilterNode(Node):
         self.reporter.count('published')
 
     def _on_command(self, msg: JointTrajectory) -> None:
+        self.reporter.heard('/storm/command')
         try:
             self._command = trajectory_to_command(msg, self.names)
         except ValueError as exc:

@@ -9,7 +9,9 @@ lockstep simulator waits for exactly that). Goals arrive on
 /goal_pose (validated; a bad goal is refused and the last good one stays);
 until the first goal the arm holds its pose. Without a filtered state for
 stale_state_timeout the node stops commanding (the controller's watchdog
-brakes) and says so; it resumes by itself.
+brakes) and says so; it resumes by itself. When the clock goes back (the
+simulator restarted) the node forgets the ticks, latencies and plans of the old
+run, drops a plan still in flight, and the worker starts its optimiser afresh.
 
 Ball positions on /ball/position (geometry_msgs/PointStamped, base frame, the
 balance task's 30 Hz perception) feed a constant-velocity Kalman filter
@@ -40,6 +42,7 @@ from storm_ros.mpc.governor import ParticleGovernor
 from storm_ros.mpc.settings import (
     CollisionSettings, MPPISettings, PLANNER_FILE, PLANNER_NODE)
 from storm_ros.mpc.worker import PlannerWorker
+from storm_ros.nodes.clock_reset import on_clock_reset
 from storm_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC, FaultReporter
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import (
@@ -133,23 +136,17 @@ class MPPIPlannerNode(Node):
         self.worker.start()
         self._lock = threading.Lock()
         self._goal = None
-        self._next_tick = -math.inf
-        self._last_state_stamp = None
         self._last_q = None
-        self._overrun_tick = None
-        self._last_qdd = np.zeros(self.robot.dof)
         self._compute_times = deque(maxlen=200)
         self._unreported_times = []
         self._plan_stamps = deque(maxlen=200)
-        self._delays = DelayEstimator()
-        self._delay = 0.0
-        self._last_plan = None
-        self._last_markers = -math.inf
         self._settings_accepted_at = {}
         self._settings_applied_at = {}
-        self._stale = False
         self._clock_mismatch_told = False
         self._running = True
+        self._discard_through = 0  # plans up to this seq were asked for on an old clock run
+        self._forget_clock_run()
+        self._clock_reset = on_clock_reset(self, self._on_clock_reset)
 
         self.command_publisher = self.create_publisher(JointTrajectory, '/storm/command',
                                                        RELIABLE)
@@ -167,6 +164,26 @@ class MPPIPlannerNode(Node):
         self._receiver = threading.Thread(target=self._receive_plans, daemon=True)
         self._receiver.start()
         self.get_logger().info('mppi_planner ready')
+
+    def _forget_clock_run(self) -> None:
+        """Reset what is stamped on the ROS clock (caller holds the lock, or in __init__)."""
+        self._next_tick = -math.inf
+        self._last_state_stamp = None
+        self._overrun_tick = None
+        self._last_qdd = np.zeros(self.robot.dof)
+        self._plan_stamps.clear()
+        self._delays = DelayEstimator()
+        self._delay = 0.0
+        self._last_plan = None
+        self._last_markers = -math.inf
+        self._stale = False
+
+    def _on_clock_reset(self, _before: float, _after: float) -> None:
+        with self._lock:
+            self._forget_clock_run()
+            self._discard_through = self.worker.last_request
+        self.ball_tracker.reset()
+        self.worker.restart()
 
     # Inputs.
     def _worker_settings(self) -> MPPISettings:
@@ -211,6 +228,7 @@ class MPPIPlannerNode(Node):
 
     def _on_state(self, data: bytes) -> None:
         """Plan from the first state of each control tick: only that one is deserialised."""
+        self.reporter.heard('/storm/joint_states_filtered')
         try:
             stamp = header_stamp(data)
         except ValueError as exc:
@@ -312,6 +330,9 @@ class MPPIPlannerNode(Node):
                 return  # Ctrl-C shut the context down while this plan went out
 
     def _on_plan(self, plan) -> None:
+        with self._lock:
+            if plan.seq <= self._discard_through:
+                return
         if self.options.current.adaptive_particles and self.governor.update(plan.compute_time):
             self.worker.update_settings(settings=self._worker_settings())
         with self._lock:

@@ -15,13 +15,15 @@ transient-local (a camera that latches one cloud, possibly before this node
 started); a cloud that both deliver is used once. In static mode both
 subscriptions end once the scene is captured (the simulated camera then stops
 rendering, and /storm/robot_points stops), and come back with a settings
-change, which captures the scene again.
+change, which captures the scene again. When the clock goes back (the
+simulator restarted) the joint states of the old run are forgotten.
 """
 
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from sensor_msgs.msg import JointState, PointCloud2
 from storm_ros.camera import load_camera_settings
+from storm_ros.nodes.clock_reset import on_clock_reset
 from storm_ros.nodes.diagnostics import FaultReporter
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import (
@@ -56,6 +58,11 @@ class PointCloudFilterNode(Node):
                                  self._on_joint_state, SENSOR)
         self._camera_subscriptions = []
         self._subscribe_camera()
+        self._clock_reset = on_clock_reset(self, lambda *_: self._forget_joint_states())
+
+    def _forget_joint_states(self) -> None:
+        self.perception.forget_joint_states()
+        self._last_cloud_stamp = None
 
     def _subscribe_camera(self) -> None:
         if self._camera_subscriptions:
@@ -83,6 +90,7 @@ class PointCloudFilterNode(Node):
             self.get_logger().info('settings changed: capturing the static scene again')
 
     def _on_joint_state(self, msg: JointState) -> None:
+        self.reporter.heard('/storm/joint_states_filtered')
         try:
             position = joint_state_arrays(msg, self.names)[0]
         except ValueError as exc:

@@ -7,7 +7,8 @@ follows it by time, storm_ros.control.controller). Publishes every physics
 step /joint_states (measured q, qd with noise, effort = applied torque), at
 every control tick /clock, the depth camera on /camera/depth/points (organised
 PointCloud2 in the camera optical frame, NaN where no return; not rendered
-while nobody subscribes), and /diagnostics. Service
+while nobody subscribes), and /diagnostics (the simulator's status, and the
+node's own, which names /storm/command once it falls silent). Service
 ~/reset (std_srvs/Trigger) puts the arm back at ``sim.initial_configuration``.
 With a ball in the scene (balancing task) it also publishes, at ``ball_rate``
 of sim time, /ball/position (geometry_msgs/PointStamped in the base frame, with
@@ -55,7 +56,7 @@ from std_srvs.srv import Trigger
 from storm_ros.camera import CameraSettings, load_camera_settings
 from storm_ros.control.controller import (
     ACCEPTED, ControllerSettings, HOLDING, STALE, TRACKING)
-from storm_ros.nodes.diagnostics import LogThrottle
+from storm_ros.nodes.diagnostics import FaultReporter, INPUT_TIMEOUT, LogThrottle
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import seconds_to_stamp, trajectory_to_command, xyz_to_cloud
 from storm_ros.nodes.parameters import SettingsParameters
@@ -74,9 +75,10 @@ from trajectory_msgs.msg import JointTrajectory
 QUEUE_POLL = 0.1
 """Longest wall time (s) the physics thread blocks without checking for shutdown."""
 
-RESEND_PERIOD = 1.0
+RESEND_PERIOD = INPUT_TIMEOUT / 2
 """Lockstep: wall time (s) between re-sends of the state of a tick still waiting for its
-command (the first may have gone out before every subscriber matched)."""
+command (the first may have gone out before every subscriber matched). Shorter than
+INPUT_TIMEOUT, so a slow planner never makes /joint_states count as lost."""
 
 
 @dataclass(frozen=True)
@@ -140,6 +142,7 @@ class TorqueControllerNode(Node):
                                                          RELIABLE)
             self._ball_due = Periodic()
         self.create_subscription(JointTrajectory, '/storm/command', self._on_command, RELIABLE)
+        self._inputs = FaultReporter(self)
         self.create_service(Trigger, '~/reset', self._on_reset)
         self._meter = RateMeter()
         self._physics_steps = 0
@@ -219,6 +222,7 @@ class TorqueControllerNode(Node):
             self.get_logger().warning(text)
 
     def _on_command(self, msg: JointTrajectory) -> None:
+        self._inputs.heard('/storm/command')
         try:
             command = trajectory_to_command(msg, self.robot.joint_names)
         except ValueError as exc:

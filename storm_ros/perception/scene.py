@@ -33,6 +33,11 @@ class JointStateHistory:
         self._positions = np.zeros((capacity, dof))
         self._next = 0
 
+    def clear(self) -> None:
+        """Forget every state."""
+        self._stamps[:] = np.nan
+        self._next = 0
+
     def add(self, stamp: float, position) -> None:
         """Store joint positions (n,) rad measured at ``stamp`` (s)."""
         self._stamps[self._next] = stamp
@@ -99,6 +104,12 @@ class ScenePerception:
         """Take new settings and extrinsic (4, 4); in static mode, capture the scene again."""
         self.filter.configure(settings, camera_to_base)
         self._captured = []
+
+    def forget_joint_states(self) -> None:
+        """Drop the joint states and the frame waiting for one (their clock restarted)."""
+        self.history.clear()
+        self._pending = None
+        self._newest_state = -np.inf
 
     def add_joint_state(self, stamp: float, position) -> FrameResult | None:
         """

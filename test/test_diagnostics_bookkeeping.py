@@ -1,0 +1,37 @@
+"""The bookkeeping behind /diagnostics: the log throttle and the watch on input topics."""
+
+from storm_ros.nodes.diagnostics import InputWatch, LogThrottle
+
+
+def test_one_line_per_kind_per_period_with_the_count_held_back():
+    now = [0.0]
+    throttle = LogThrottle(1.0, clock=lambda: now[0])
+    assert throttle.admit('braking invalid command') == ''
+    assert throttle.admit('tracking command') == '', 'another kind has its own budget'
+    for _ in range(9):
+        now[0] += 0.1
+        assert throttle.admit('braking invalid command') is None
+    now[0] += 0.15
+    assert throttle.admit('braking invalid command') == ' (9 more since the last report)'
+    now[0] += 2.0
+    assert throttle.admit('braking invalid command') == ''
+
+
+def test_an_input_is_lost_after_the_timeout_and_back_with_its_next_message():
+    now = [0.0]
+    watch = InputWatch(0.5, clock=lambda: now[0])
+    assert watch.newly_lost() == [], 'nothing is watched before its first message'
+    watch.heard('/joint_states')
+    watch.heard('/storm/command')
+    now[0] = 0.4
+    watch.heard('/storm/command')
+    now[0] = 0.6
+    assert watch.newly_lost() == ['/joint_states']
+    assert watch.newly_lost() == [], 'reported once'
+    now[0] = 1.0
+    assert watch.newly_lost() == ['/storm/command']
+    assert watch.silence() == {'/joint_states': 1.0, '/storm/command': 0.6}
+    now[0] = 1.5
+    assert watch.heard('/joint_states') == 1.5, 'silent for 1.5 s'
+    assert watch.heard('/joint_states') is None
+    assert set(watch.silence()) == {'/storm/command'}
