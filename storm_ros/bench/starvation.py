@@ -5,8 +5,8 @@ Starts the realtime demo cell (config/realtime.yaml), sends a goal, and while
 the arm moves starts a busy loop pinned to core 0 at raised priority (nice
 ``--nice``) for ``--seconds`` of wall time, sending the next goal as it starts.
 Prints, before / during / after the hog: the command rate at the controller,
-the commands accepted and those past their usable end (stale: the watchdog
-brakes on them), the real-time factor, the planner's worker step and particle
+the commands accepted and those past their usable end (stale), the
+watchdog's brakes, the real-time factor, the planner's worker step and particle
 count; then whether the goal sent after the hog was reached. Exits 1 on a
 contact, a joint-limit violation or an unreached goal (generous bounds: this
 is a script, not a test).
@@ -24,6 +24,10 @@ from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor
 from storm_ros.demo import load_goals, REALTIME_FILE
 from storm_ros.settings import parameter_file_values
+
+
+WARM_UP = 2.0
+"""Wall time (s) between the first goal and the first phase: the start-up is not measured."""
 
 
 def add_arguments(parser) -> None:
@@ -50,16 +54,11 @@ class PhaseMeter:
         self.monitor = monitor
         self.wall, self.sim = time.monotonic(), monitor.sim_time()
         self.counters = self._counters()
-        self.braking_seen = False
 
     def _counters(self) -> dict:
         values = self.monitor.status_values('simulator')
-        return {key: int(values.get(f'commands_{key}', 0)) for key in ('accepted', 'stale')}
-
-    def poll(self) -> None:
-        """Note whether the watchdog is braking or holding now (diagnostics, 1 Hz)."""
-        state = self.monitor.status_values('simulator').get('watchdog_state')
-        self.braking_seen |= state in ('braking', 'holding')
+        return {key: int(values.get(key, 0))
+                for key in ('commands_accepted', 'commands_stale', 'watchdog_brakes')}
 
     def line(self, name: str) -> str:
         wall, sim = time.monotonic() - self.wall, self.monitor.sim_time() - self.sim
@@ -69,8 +68,8 @@ class PhaseMeter:
         counters = {k: v - self.counters[k] for k, v in self._counters().items()}
         planner = self.monitor.status_values('mppi_planner/controller')
         return (f'{name:7s} {wall:5.1f} s wall  real-time factor {sim / wall:5.2f}  commands '
-                f'{rate:5.1f} Hz  accepted {counters["accepted"]:5d}  stale '
-                f'{counters["stale"]:4d}  watchdog braked {"yes" if self.braking_seen else "no "}'
+                f'{rate:5.1f} Hz  accepted {counters["commands_accepted"]:5d}  stale '
+                f'{counters["commands_stale"]:4d}  brakes {counters["watchdog_brakes"]:3d}'
                 f'  worker step median {planner.get("latency_median_ms", "n/a")} ms p95 '
                 f'{planner.get("latency_p95_ms", "n/a")} ms  particles '
                 f'{planner.get("particles_in_use", "n/a")}')
@@ -78,10 +77,7 @@ class PhaseMeter:
 
 def run_phase(monitor: CellMonitor, name: str, seconds: float) -> None:
     meter = PhaseMeter(monitor)
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
-        meter.poll()
-        time.sleep(0.2)
+    time.sleep(seconds)
     print(meter.line(name), flush=True)
 
 
@@ -99,6 +95,7 @@ def run(args) -> int:
     try:
         monitor.wait_until_ready(timeout=240.0, cell=cell)
         monitor.send_goal(goals[0]['position'], goals[0]['orientation'])
+        time.sleep(WARM_UP)
         run_phase(monitor, 'before', 4.0)
         hog = start_hog(args.nice)
         try:

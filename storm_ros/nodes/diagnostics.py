@@ -109,14 +109,23 @@ class FaultReporter:
         """Add to a plain counter (messages received, published, ...)."""
         self._counters[name] = self._counters.get(name, 0) + increment
 
+    def log(self, kind: str, text: str, warning: bool = False) -> None:
+        """Log an event line of ``kind`` (info or warning), throttled like the faults."""
+        suffix = self._throttle.admit(kind)
+        if suffix is None:
+            return
+        logger = self._node.get_logger()
+        if warning:  # one call site per severity, as in fault()
+            logger.warning(text + suffix)
+        else:
+            logger.info(text + suffix)
+
     def heard(self, topic: str) -> None:
         """Note a message on a watched input ``topic``; say so if it had been lost."""
         silent = self._inputs.heard(topic)
         if silent is None:
             return
-        suffix = self._throttle.admit(f'back {topic}')
-        if suffix is not None:
-            self._node.get_logger().info(f'{topic} is back after {silent:.1f} s{suffix}')
+        self.log(f'back {topic}', f'{topic} is back after {silent:.1f} s')
         self.publish()
 
     def _check_inputs(self) -> None:

@@ -223,8 +223,8 @@ class MPPIPlannerNode(Node):
             self._goal = (position, quaternion)
         self.worker.set_goal(position, quaternion)
         self.reporter.count('goals accepted')
-        self.get_logger().info(f'new goal: position {np.round(position, 4).tolist()}, '
-                               f'orientation {np.round(quaternion, 4).tolist()}')
+        self.reporter.log('new goal', f'new goal: position {np.round(position, 4).tolist()}, '
+                          f'orientation {np.round(quaternion, 4).tolist()}')
 
     def _on_state(self, data: bytes) -> None:
         """Plan from the first state of each control tick: only that one is deserialised."""
@@ -306,9 +306,9 @@ class MPPIPlannerNode(Node):
                                         settings.scene_grid_resolution)
         self.worker.set_scene(grid)
         self.reporter.count('scene clouds')
-        self.get_logger().info(
-            f'scene grid from {len(points)} points: {grid.occupied} occupied voxels of '
-            f'{grid.distances.size}, built in {1e3 * (time.perf_counter() - start):.0f} ms')
+        self.reporter.log('scene grid', f'scene grid from {len(points)} points: {grid.occupied} '
+                          f'occupied voxels of {grid.distances.size}, built in '
+                          f'{1e3 * (time.perf_counter() - start):.0f} ms')
 
     # Outputs.
     def _receive_plans(self) -> None:
@@ -412,10 +412,10 @@ class MPPIPlannerNode(Node):
                     'with the simulated cell set use_sim_time:=true, with a real arm false')
             return
         if changed and stale:
-            self.get_logger().warning(
-                f'no filtered joint state for {now - last:.3f} s: commands stopped')
+            self.reporter.log('stale', f'no filtered joint state for {now - last:.3f} s: '
+                              'commands stopped', warning=True)
         elif changed:
-            self.get_logger().info('filtered joint states are back: commanding again')
+            self.reporter.log('not stale', 'filtered joint states are back: commanding again')
 
     def _publish_diagnostics(self) -> None:
         with self._lock:

@@ -55,7 +55,7 @@ from sensor_msgs.msg import JointState, PointCloud2
 from std_srvs.srv import Trigger
 from storm_ros.camera import CameraSettings, load_camera_settings
 from storm_ros.control.controller import (
-    ACCEPTED, ControllerSettings, HOLDING, STALE, TRACKING)
+    ACCEPTED, BRAKING, ControllerSettings, HOLDING, STALE, TRACKING)
 from storm_ros.nodes.diagnostics import FaultReporter, INPUT_TIMEOUT, LogThrottle
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import seconds_to_stamp, trajectory_to_command, xyz_to_cloud
@@ -119,6 +119,7 @@ class TorqueControllerNode(Node):
         self._actions = queue.SimpleQueue()
         self._stop = threading.Event()
         self._transition_logs = LogThrottle()
+        self._brakes = 0
         self._declare_parameters()
         self.settings = self._node_params.current
         simulator_settings = self._sim_params.current
@@ -211,7 +212,8 @@ class TorqueControllerNode(Node):
                     self._depth_params.current)
 
     def _on_transition(self, state: str, message: str) -> None:
-        """Log a watchdog transition; at most one per second of each state and cause."""
+        """Count brakes; log a transition, at most once per second of each state and cause."""
+        self._brakes += state == BRAKING
         suffix = self._transition_logs.admit(f'{state} {message.split(":")[0]}')
         if suffix is None:
             return
@@ -305,10 +307,11 @@ class TorqueControllerNode(Node):
             self._lockstep_timeouts += 1
             self._planner_absent = self._well_formed_commands()
             self._pacer.start(cell.time)
-            self.get_logger().warning(
-                f'lockstep: no command for t = {cell.time:.3f} s within '
-                f'{timeout} s: running at wall-clock pace until one '
-                'arrives')
+            suffix = self._transition_logs.admit('lockstep timeout')
+            if suffix is not None:
+                self.get_logger().warning(
+                    f'lockstep: no command for t = {cell.time:.3f} s within {timeout} s: '
+                    f'running at wall-clock pace until one arrives{suffix}')
         self._advance()
 
     def _well_formed_commands(self) -> int:
@@ -422,6 +425,7 @@ class TorqueControllerNode(Node):
             'mode': self.settings.mode, 'sim_time': f'{cell.time:.3f}',
             'physics_rate_hz': f'{rate:.1f}', 'real_time_factor': f'{factor:.3f}',
             'watchdog_state': controller.state, 'watchdog_cause': controller.cause,
+            'watchdog_brakes': self._brakes,
             'obstacle_contacts': contacts.obstacle, 'self_contacts': contacts.self_collision,
             'lockstep_timeouts': self._lockstep_timeouts,
             'realtime_dropped_s': f'{self._pacer.dropped:.3f}',
