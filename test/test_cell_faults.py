@@ -27,9 +27,10 @@ LOST_INPUTS = {
                      ('/joint_state_filter', '/storm/command')},
 }
 """For each node killed: (diagnostic status, topic) of every input the others lose."""
+REPORT_DUE = INPUT_TIMEOUT + INPUT_CHECK_PERIOD
+"""Wall time (s) from a kill to the loss reports."""
 REPORT_WAIT = 5.0
-"""Wall time (s) the test waits for the loss reports (the nodes need INPUT_TIMEOUT +
-INPUT_CHECK_PERIOD; the rest is slack for a loaded machine)."""
+"""Wall time (s) the test waits for the loss reports (slack for a loaded machine)."""
 
 
 @pytest.fixture(scope='module')
@@ -65,7 +66,7 @@ def wait_for_losses(monitor, expected: set, since: float) -> dict:
 
 
 def test_the_loss_report_is_due_within_one_second():
-    assert INPUT_TIMEOUT + INPUT_CHECK_PERIOD <= 1.0
+    assert REPORT_DUE <= 1.0
 
 
 @pytest.mark.parametrize('node, goal_index', [
@@ -91,7 +92,7 @@ def test_a_killed_node_is_reported_and_a_restart_recovers(cell, node, goal_index
                              120.0, 'the arm to brake and hold')
             assert_safe(monitor)
         if node == 'pointcloud_filter':
-            time.sleep(REPORT_WAIT)
+            time.sleep(REPORT_DUE + 1.0)
             assert not monitor.losses_reported(killed_at), 'nothing the others need is lost'
             assert simulator(monitor)['watchdog_state'] == 'tracking'
         if node == 'torque_controller':
