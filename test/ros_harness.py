@@ -5,12 +5,15 @@ Every harness uses its own ROS_DOMAIN_ID so concurrent runs never hear each
 other, and ends every process it started.
 """
 
+from contextlib import contextmanager
 import itertools
 import os
 import time
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
+from storm_ros.cell import Cell
+from storm_ros.cell_monitor import CellMonitor
 
 _domains = itertools.count()
 
@@ -18,6 +21,20 @@ _domains = itertools.count()
 def fresh_domain_id() -> int:
     """Pick a ROS domain id (1..200) that no other test run on this machine is likely to use."""
     return 1 + (os.getpid() * 7 + next(_domains)) % 200
+
+
+@contextmanager
+def lockstep_cell(log_dir, parameters: dict | None = None):
+    """Start a lockstep cell in a fresh domain; yield (Cell, CellMonitor) once it is ready."""
+    domain = fresh_domain_id()
+    running = Cell(domain, lockstep=True, parameters=parameters, log_dir=log_dir)
+    monitor = CellMonitor(domain)
+    try:
+        monitor.wait_until_ready(timeout=240.0, cell=running)
+        yield running, monitor
+    finally:
+        monitor.close()
+        running.stop()
 
 
 class TestPeer:

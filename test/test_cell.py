@@ -5,9 +5,7 @@ import math
 from conftest import load_test_data
 import numpy as np
 import pytest
-from ros_harness import fresh_domain_id
-from storm_ros.cell import Cell
-from storm_ros.cell_monitor import CellMonitor
+from ros_harness import lockstep_cell
 from storm_ros.demo import load_goals
 from storm_ros.mpc.settings import MPPISettings
 
@@ -19,16 +17,8 @@ DETOUR = load_test_data('cell_detour.yaml')
 def cell(request, tmp_path):
     """Start a lockstep cell with per-test parameter overrides (mark ``cell_parameters``)."""
     marker = request.node.get_closest_marker('cell_parameters')
-    parameters = marker.args[0] if marker else {}
-    domain = fresh_domain_id()
-    running = Cell(domain, lockstep=True, parameters=parameters, log_dir=tmp_path / 'logs')
-    monitor = CellMonitor(domain)
-    try:
-        monitor.wait_until_ready(timeout=240.0, cell=running)
-        yield running, monitor
-    finally:
-        monitor.close()
-        running.stop()
+    with lockstep_cell(tmp_path / 'logs', marker.args[0] if marker else {}) as running:
+        yield running
 
 
 def simulator_values(monitor) -> dict:

@@ -10,9 +10,8 @@ cell (module fixture) and leave it whole: a killed node is always restarted.
 import time
 
 import pytest
-from ros_harness import fresh_domain_id
+from ros_harness import lockstep_cell
 from storm_ros.cell import Cell
-from storm_ros.cell_monitor import CellMonitor
 from storm_ros.demo import load_goals
 from storm_ros.nodes.diagnostics import INPUT_CHECK_PERIOD, INPUT_TIMEOUT
 
@@ -35,15 +34,8 @@ REPORT_WAIT = 5.0
 
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory):
-    domain = fresh_domain_id()
-    running = Cell(domain, lockstep=True, log_dir=tmp_path_factory.mktemp('fault_logs'))
-    monitor = CellMonitor(domain)
-    try:
-        monitor.wait_until_ready(timeout=240.0, cell=running)
-        yield running, monitor
-    finally:
-        monitor.close()
-        running.stop()
+    with lockstep_cell(tmp_path_factory.mktemp('fault_logs')) as running:
+        yield running
 
 
 def simulator(monitor) -> dict:
