@@ -45,6 +45,11 @@ def log_lines(process: NodeProcess, text: str) -> int:
     return sum(text in line for line in process.output().splitlines())
 
 
+def fault_lines(process: NodeProcess, kind: str) -> int:
+    """Return how many log lines report a fault of ``kind`` (not e.g. 'lost /storm/command')."""
+    return log_lines(process, f']: {kind}: ')
+
+
 def diagnostics_values(messages: list, node_name: str) -> dict:
     """Return the key/values of the newest /diagnostics status of ``node_name``."""
     for msg in reversed(messages):
@@ -171,7 +176,7 @@ def test_bad_states_are_rejected_logged_once_and_counted(robot, joint_filter):
     assert process.alive()
     assert exchange(peer, outputs, reversed_state(robot, 40, q, np.zeros(robot.dof)))
     for kind in BAD_STATES:
-        assert log_lines(process, f'{kind}: ') == 1, process.output()
+        assert fault_lines(process, kind) == 1, process.output()
     values = peer.wait_for(lambda: diagnostics_values(peer.diagnostics.messages,
                                                       'joint_state_filter').get(
         'rejected: stamp') == '3' and diagnostics_values(peer.diagnostics.messages,
@@ -192,7 +197,7 @@ def test_far_measurement_resets_once_and_bad_command_is_refused(robot, joint_fil
     command = JointTrajectory(joint_names=robot.joint_names)
     command.points = [JointTrajectoryPoint(accelerations=[float('nan')] * robot.dof)]
     peer.commands.publish(command)
-    peer.wait_for(lambda: log_lines(process, 'command: ') == 1, TIMEOUT, 'command log line')
+    peer.wait_for(lambda: fault_lines(process, 'command') == 1, TIMEOUT, 'command log line')
     assert exchange(peer, outputs, reversed_state(robot, 52, far, np.ones(robot.dof)))
 
 
@@ -280,8 +285,8 @@ def test_static_scene_is_masked_latched_and_the_camera_let_go(robot, cloud_filte
                   for i, name in enumerate('xyz')]
     peer.clouds.publish(bad)
     peer.clouds.publish(xyz_to_cloud(points, 'elsewhere', stamp(901)))
-    peer.wait_for(lambda: log_lines(process, 'cloud fields: ') == 1
-                  and log_lines(process, 'cloud frame: ') == 1, TIMEOUT, 'cloud fault logs')
+    peer.wait_for(lambda: fault_lines(process, 'cloud fields') == 1
+                  and fault_lines(process, 'cloud frame') == 1, TIMEOUT, 'cloud fault logs')
     assert process.alive()
     cloud = xyz_to_cloud(points, frame, stamp(1000))
     peer.clouds.publish(cloud)
