@@ -47,6 +47,11 @@ mppi_planner:
     manipulability_weight: 10.0
     manipulability_threshold: 0.05
     collision_weight: 1000.0
+    # The collision terms check steps 0..first-1, then every stride-th step and the last;
+    # the others take their nearest checked step's cost, whose spheres are inflated by how
+    # far they can move in between (storm_ros.mpc.costs.collision_steps).
+    collision_first_steps: 3
+    collision_step_stride: 3
     # Task: reach, or balance (ball on the hand-held tray of balance_scene_file; the
     # evaluation's settings are config/balance.yaml).
     task: reach
@@ -57,7 +62,7 @@ mppi_planner:
     ball_timeout: 0.2
     device: cpu
     # Collision terms (storm_ros.mpc.settings.CollisionSettings).
-    self_collision_model: learned
+    self_collision_model: pruned
     self_collision_fallback: true
     self_collision_margin: 0.02
     scene_collision_mode: binary

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 from storm_ros.collision.scene_grid import DistanceGrid, FAR, SceneCollisionCost
+from storm_ros.mpc.costs.collision_steps import CheckedRollout
 from storm_ros.mpc.rollout import integrate
 from storm_ros.mpc.schedule import time_steps
 import torch
@@ -59,12 +60,13 @@ def kinematics(robot):
 
 
 def rollout_at(kinematics, q, steps=3):
-    """Build a rollout that holds configuration q (n,) still for ``steps`` steps."""
+    """Build the checked steps of a rollout that holds configuration q (n,) for ``steps`` steps."""
     q0 = torch.as_tensor(q, dtype=torch.float64)
     still = torch.zeros(1, steps, len(q0), dtype=torch.float64)
     rollout = integrate(q0, torch.zeros_like(q0), still, time_steps(steps, 0.02, steps, 0.02))
-    rollout.kinematics = kinematics(rollout.q.reshape(-1, len(q0)), jacobian=False)
-    return rollout
+    no_sweep = torch.zeros((), dtype=torch.float64)
+    return CheckedRollout(rollout.q, kinematics(rollout.q.reshape(-1, len(q0)), jacobian=False),
+                          no_sweep, no_sweep)
 
 
 @pytest.mark.parametrize('interpolation', ['nearest', 'trilinear'])

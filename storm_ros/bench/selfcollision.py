@@ -1,4 +1,10 @@
-"""Self-collision latency vs batch size: learned jointNERF vs analytic spheres (paper Fig. 9a)."""
+"""
+Self-collision latency vs batch size: learned jointNERF vs analytic spheres (paper Fig. 9a).
+
+Besides the paper's two, the pruned analytic model (the sphere pairs that
+decide, storm_ros.collision.pruned), which the planner feeds with the sphere
+centres its scene term computes anyway.
+"""
 
 from pathlib import Path
 
@@ -13,13 +19,15 @@ METHODS = {
     'learned': 'jointNERF(q)',
     'analytic': 'FK of the spheres + sphere-pair distances',
     'analytic_centres': 'sphere-pair distances from precomputed sphere centres',
+    'pruned_centres': 'the pruned sphere pairs from precomputed sphere centres',
 }
 
 
 def add_arguments(parser) -> None:
     parser.add_argument('--batch', type=int, nargs='+',
-                        default=[1000, 5000, 10000, 15000, 50000, 100000],
-                        help='configurations per call (15000 = 500 particles x 30 steps)')
+                        default=[1000, 2400, 5000, 10000, 15000, 50000, 100000],
+                        help='configurations per call (15000 = 500 particles x 30 steps, '
+                             '2400 = 200 particles x the 12 checked steps)')
     parser.add_argument('--repeats', type=int, default=20)
     parser.add_argument('--threads', type=int, default=None,
                         help='torch intra-op threads (default: torch chooses); 1 gives steadier '
@@ -56,6 +64,7 @@ def run(args) -> None:
     robot = RobotModel.load()
     learned = make_self_collision('learned', robot, fallback_to_analytic=False)
     analytic = make_self_collision('analytic', robot)
+    pruned = make_self_collision('pruned', robot, fallback_to_analytic=False)
     print(f'machine: {machine()}')
     print('task: self-collision penetration of a batch, float32, CPU; '
           'ratio = analytic / learned (by median; > 1: learned faster)')
@@ -67,12 +76,13 @@ def run(args) -> None:
         centres = analytic.sphere_centers(q)
         calls = {'learned': lambda: learned.penetration(q),
                  'analytic': lambda: analytic.penetration(q),
-                 'analytic_centres': lambda: analytic.penetration(q, centres)}
+                 'analytic_centres': lambda: analytic.penetration(q, centres),
+                 'pruned_centres': lambda: pruned.penetration(q, centres)}
         for name, call in calls.items():
             timings[name].append(measure(call, args.repeats))
         fast = timings['learned'][-1]
         print(f'batch {batch:6d}  learned           {fast}')
-        for name in ('analytic', 'analytic_centres'):
+        for name in ('analytic', 'analytic_centres', 'pruned_centres'):
             print(f'batch {batch:6d}  {name:17s} {timings[name][-1]}   '
                   f'ratio {ratio(timings[name][-1], fast):5.2f}')
     plot(args.plot, args.batch, timings)

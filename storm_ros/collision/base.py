@@ -43,9 +43,3 @@ class SelfCollisionModel(ABC):
     def cost(self, q: torch.Tensor, sphere_centers: torch.Tensor | None = None) -> torch.Tensor:
         """Return the cost max(0, d + margin) (...) m of q (..., n) rad (sphere_centers: above)."""
         return self.penetration(q, sphere_centers).add_(self.margin).clamp_(min=0.0)
-
-    def __call__(self, rollout) -> torch.Tensor:
-        """Return the cost (K, H) of an MPPI rollout (q (K, H, n), kinematics or None)."""
-        kinematics = rollout.kinematics
-        centers = kinematics.sphere_centers if kinematics is not None else None
-        return self.cost(rollout.q, centers if self.uses_sphere_centers else None)

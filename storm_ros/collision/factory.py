@@ -6,12 +6,14 @@ from pathlib import Path
 from storm_ros.collision.analytic import AnalyticSelfCollision
 from storm_ros.collision.base import SelfCollisionModel
 from storm_ros.collision.jointnerf import LearnedSelfCollision, WeightsError
+from storm_ros.collision.pruned import PairsError, PrunedSelfCollision
 from storm_ros.robot.model import RobotModel
 import torch
 
-KINDS = ('analytic', 'learned')
-# The faster of the two on CPUs that meets the accuracy bar (scripts/bench selfcollision).
-DEFAULT_KIND = 'learned'
+KINDS = ('analytic', 'learned', 'pruned')
+# The fastest on CPUs that meets the accuracy bar (scripts/bench selfcollision): exact where
+# it keeps a pair, and fed with the sphere centres the scene term computes anyway.
+DEFAULT_KIND = 'pruned'
 
 
 def make_self_collision(kind: str = DEFAULT_KIND, robot: RobotModel | None = None,
@@ -19,21 +21,23 @@ def make_self_collision(kind: str = DEFAULT_KIND, robot: RobotModel | None = Non
                         margin: float = 0.0, weights: str | Path | None = None,
                         fallback_to_analytic: bool = True, logger=None) -> SelfCollisionModel:
     """
-    Return the self-collision model ``kind`` ('analytic' or 'learned') of robot.
+    Return the self-collision model ``kind`` (one of KINDS) of robot.
 
     robot defaults to RobotModel.load(); margin (m) is the cost's margin;
-    weights is the jointNERF file (default: the shipped one). When the weights
-    cannot be used, fallback_to_analytic returns the analytic model after one
-    warning on logger (anything with ``.warning(str)``, e.g. an rclpy logger;
-    default: this module's logging logger); otherwise the WeightsError is raised.
+    weights is the jointNERF file or the pruned-pairs file (default: the
+    shipped one). When that file cannot be used, fallback_to_analytic returns
+    the analytic model after one warning on logger (anything with
+    ``.warning(str)``, e.g. an rclpy logger; default: this module's logging
+    logger); otherwise the WeightsError or PairsError is raised.
     """
     if kind not in KINDS:
         raise ValueError(f'self-collision kind {kind!r} is not one of {KINDS}')
     robot = robot or RobotModel.load()
-    if kind == 'learned':
+    loaders = {'learned': LearnedSelfCollision.load, 'pruned': PrunedSelfCollision.load}
+    if kind in loaders:
         try:
-            return LearnedSelfCollision.load(robot, weights, device, dtype, margin)
-        except WeightsError as exc:
+            return loaders[kind](robot, weights, device, dtype, margin)
+        except (WeightsError, PairsError) as exc:
             if not fallback_to_analytic:
                 raise
             (logger or logging.getLogger(__name__)).warning(

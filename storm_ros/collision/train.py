@@ -30,7 +30,7 @@ import time
 import numpy as np
 from storm_ros.collision.analytic import AnalyticSelfCollision
 from storm_ros.collision.dataset import label, make_dataset, Mixture
-from storm_ros.collision.jointnerf import DEFAULT_WEIGHTS, JointNERF, save_jointnerf
+from storm_ros.collision.jointnerf import DEFAULT_WEIGHTS, HIDDEN, JointNERF, save_jointnerf
 from storm_ros.collision.metrics import accuracy, HELD_OUT_SEED, HELD_OUT_SIZE
 from storm_ros.robot.model import RobotModel
 from storm_ros.runtime import configure_torch
@@ -68,6 +68,7 @@ class TrainConfig:
     mining_error: float = 0.005
     mining_copies: int = 4
     mining_sigma: float = 0.03
+    hidden: tuple[int, ...] = HIDDEN
 
 
 def git_revision() -> dict:
@@ -131,7 +132,7 @@ def train(robot: RobotModel, config: TrainConfig, progress: bool = True):
     mine_at = [config.epochs * (r + 1) // (config.mining_rounds + 1)
                for r in range(config.mining_rounds)]
 
-    network = JointNERF(robot.dof)
+    network = JointNERF(robot.dof, config.hidden)
     network.fit_normalisation(q, labels)
     optimiser = torch.optim.Adam(network.parameters(), lr=config.learning_rate)
     shuffle = torch.Generator().manual_seed(config.seed + 1)
@@ -197,6 +198,8 @@ def main(argv=None) -> None:
     parser.add_argument('--boundary-weight', type=float, default=defaults.boundary_weight)
     parser.add_argument('--penetrating-weight', type=float, default=defaults.penetrating_weight)
     parser.add_argument('--mining-rounds', type=int, default=defaults.mining_rounds)
+    parser.add_argument('--hidden', type=int, nargs='+', default=list(defaults.hidden),
+                        help='widths of the hidden layers')
     parser.add_argument('--threads', type=int, default=1,
                         help='torch intra-op threads (see Determinism above)')
     parser.add_argument('--output', type=Path, default=Path(DEFAULT_WEIGHTS),
@@ -208,7 +211,8 @@ def main(argv=None) -> None:
     config = replace(defaults, seed=args.seed, mixture=mixture, validation=args.validation,
                      epochs=args.epochs, batch_size=args.batch_size,
                      learning_rate=args.learning_rate, boundary_weight=args.boundary_weight,
-                     penetrating_weight=args.penetrating_weight, mining_rounds=args.mining_rounds)
+                     penetrating_weight=args.penetrating_weight, mining_rounds=args.mining_rounds,
+                     hidden=tuple(args.hidden))
     network, probe_q, probe_labels, report = train(RobotModel.load(), config, not args.quiet)
     save_jointnerf(args.output, network, probe_q, probe_labels)
     report['weights'] = args.output.name

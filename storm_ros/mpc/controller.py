@@ -207,19 +207,22 @@ class MPPIController:
         return torch.maximum(torch.minimum(samples, self._acceleration_limit),
                              -self._acceleration_limit)
 
+    def rollout(self, state: RobotState, sequences: torch.Tensor) -> Rollout:
+        """Roll out sequences (K, H, n) from ``state``, with the kinematics the costs need."""
+        s = self.settings
+        rollout = integrate(self._tensor(state.q), self._tensor(state.qd), sequences, self.dt)
+        rollout.kinematics = self.kinematics(
+            rollout.q.reshape(-1, self.robot.dof), jacobian=s.manipulability_weight > 0,
+            spheres=self.costs.needs_spheres(s))
+        return rollout
+
     def evaluate(self, state: RobotState, sequences: torch.Tensor):
         """Roll out sequences (K, H, n) from ``state``; return (rollout, cost (K, H), terms)."""
-        s = self.settings
-        q0 = self._tensor(state.q)
-        qd0 = self._tensor(state.qd)
-        rollout = integrate(q0, qd0, sequences, self.dt)
-        flat = rollout.q.reshape(-1, self.robot.dof)
-        rollout.kinematics = self.kinematics(
-            flat, jacobian=s.manipulability_weight > 0,
-            spheres=self.costs.needs_spheres(s))
-        cost, terms = self.costs(rollout, s)
+        rollout = self.rollout(state, sequences)
+        cost, terms = self.costs(rollout, self.settings)
         return rollout, cost, terms
 
+    @torch.inference_mode()
     def step(self, state: RobotState, t: float) -> Plan:
         """Run one MPPI iteration from ``state`` at time ``t`` (s) and return the plan."""
         if self.goal_position is None:

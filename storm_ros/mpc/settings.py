@@ -89,6 +89,11 @@ class MPPISettings:
                                               'penalised', 0.0, 1.0)
     collision_weight: float = setting('alpha_c weight of the self and scene collision costs',
                                       0.0, 1e7)
+    collision_first_steps: int = setting('the collision costs check each of the first steps '
+                                         'of the horizon', 0, 200)
+    collision_step_stride: int = setting('after them every stride-th step and the last, with '
+                                         'a swept margin for the steps between (1: every '
+                                         'step)', 1, 200)
     # Task (reach: the pose goal only; balance: paper section 4.1).
     task: str = setting('reach: the pose goal; balance: also keep the ball on the hand-held '
                         'tray at its centre (the pose goal then holds the tray)',
@@ -139,9 +144,10 @@ class CollisionSettings:
     """Self-collision (Eq 5) and scene-collision (Eq 6) terms of the planner."""
 
     self_collision_model: str = setting('self-collision model', read_only=True,
-                                        choices=('analytic', 'learned', 'none'))
+                                        choices=('analytic', 'learned', 'pruned', 'none'))
     self_collision_fallback: bool = setting('use the analytic model if the learned weights '
-                                            'cannot be loaded', read_only=True)
+                                            'or the pruned pairs cannot be loaded',
+                                            read_only=True)
     self_collision_margin: float = setting('self-collision cost starts this far before '
                                            'contact (m); it is 1 at contact', 0.001, 0.2)
     scene_collision_mode: str = setting('scene-collision cost: binary (paper), continuous '

@@ -170,6 +170,7 @@ class MPPIPlannerNode(Node):
         self._next_tick = -math.inf
         self._last_state_stamp = None
         self._overrun_tick = None
+        self._waiting_state = None  # the newest state of a tick the busy worker could not take
         self._last_qdd = np.zeros(self.robot.dof)
         self._plan_stamps.clear()
         self._delays = DelayEstimator()
@@ -227,8 +228,11 @@ class MPPIPlannerNode(Node):
                           f'orientation {np.round(quaternion, 4).tolist()}')
 
     def _on_state(self, data: bytes) -> None:
-        """Plan from the first state of each control tick: only that one is deserialised."""
         self.reporter.heard('/storm/joint_states_filtered')
+        self._plan_from(data)
+
+    def _plan_from(self, data: bytes) -> None:
+        """Plan from the first state of each control tick: only that one is deserialised."""
         try:
             stamp = header_stamp(data)
         except ValueError as exc:
@@ -244,9 +248,9 @@ class MPPIPlannerNode(Node):
                     # the command for it may have been lost, send it again.
                     self.command_publisher.publish(self._command(plan))
                 return
-        # Checked before deserialising: under load the worker is busy for most 1 kHz states.
+        # Checked before deserialising: under load the worker is busy for most states.
         if self.worker.busy_with is not None:
-            self._overrun(tick)
+            self._overrun(tick, data)
             return
         try:
             q, qd, _ = joint_state_arrays(deserialize_message(data, JointState), self.names)
@@ -265,10 +269,18 @@ class MPPIPlannerNode(Node):
         if self.worker.request(stamp, q, qd, qdd, delay) is None:
             with self._lock:
                 self._next_tick = tick
-            self._overrun(tick)
+            self._overrun(tick, data)
 
-    def _overrun(self, tick: float) -> None:
-        """Count a tick the busy worker could not take once; its later states retry it."""
+    def _overrun(self, tick: float, data: bytes) -> None:
+        """
+        Count a tick the busy worker could not take once, and keep its newest state.
+
+        The worker takes that state as soon as its plan is in (``_on_plan``),
+        instead of waiting for the next state: with a plan a little longer than
+        the control period, that is what keeps the rate above half the tick rate.
+        """
+        with self._lock:
+            self._waiting_state = data
         if tick != self._overrun_tick:
             self._overrun_tick = tick
             self.reporter.fault('overrun', 'planner still busy at a control tick: tick delayed',
@@ -343,6 +355,9 @@ class MPPIPlannerNode(Node):
             self._plan_stamps.append(plan.time)
             self._settings_applied_at.setdefault(plan.settings_version, plan.time)
             stale = self._stale
+            waiting, self._waiting_state = self._waiting_state, None
+        if waiting is not None:
+            self._plan_from(waiting)
         if stale:
             return
         self.command_publisher.publish(self._command(plan))

@@ -110,8 +110,17 @@ class FramePoses:
     """
 
     pose12: list[torch.Tensor]
-    axis: torch.Tensor
-    joint_origin: torch.Tensor
+    axis: torch.Tensor | None
+    joint_origin: torch.Tensor | None
+
+    def columns(self, index: torch.Tensor) -> 'FramePoses':
+        """
+        Return the poses of the configurations ``index`` (B',) of the batch, in that order.
+
+        Only pose12 is selected (enough for points on links); axis and
+        joint_origin, which only Jacobians read, are None.
+        """
+        return FramePoses([pose.index_select(1, index) for pose in self.pose12], None, None)
 
 
 class Kinematics:

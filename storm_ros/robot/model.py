@@ -234,8 +234,12 @@ class RobotKinematics:
         ee = self._ee.rows(frames)[0]
         jac = (geometric_jacobian(frames, ee[9:], self._moves_ee, self._revolute)
                if jacobian else None)
-        centers = self._spheres(frames) if spheres else None
+        centers = self.sphere_centers(frames) if spheres else None
         return KinematicsResult(ee.t(), jac, centers, frames)
+
+    def sphere_centers(self, frames: FramePoses) -> torch.Tensor:
+        """Sphere centres (B, S, 3) m of frame poses, a batch-first view of (S, 3, B) storage."""
+        return self._spheres(frames)
 
     def link_poses(self, q: torch.Tensor, links: list[str] | None = None):
         """Rotations (B, L, 3, 3) and positions (B, L, 3) of links (default: all URDF links)."""

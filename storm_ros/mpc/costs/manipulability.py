@@ -7,7 +7,10 @@ with J the (6, n) end-effector geometric Jacobian and k_m = 0.05 (Haviland &
 Corke's value for the Panda). det(J J^T) is computed by Gaussian elimination on
 the 6 x 6 symmetric positive semi-definite matrix with the batch as the last,
 contiguous axis: on a CPU this is several times faster than batched 6 x 6
-matrix products and torch.linalg.det.
+matrix products and torch.linalg.det. The Gram matrix is formed by elementwise
+products over contiguous rows as well (measured, 6,000 Jacobians, one thread,
+2-core AMD EPYC: 0.4 ms against 2.7 ms for the equivalent einsum, which runs
+as 6,000 tiny batched matrix products).
 """
 
 import torch
@@ -15,7 +18,7 @@ import torch
 
 def gram_determinant(jacobian_rows: torch.Tensor) -> torch.Tensor:
     """Return det(J J^T) (B,) of Jacobians stored rows-first (6, n, B)."""
-    gram = torch.einsum('ajb,cjb->acb', jacobian_rows, jacobian_rows)
+    gram = (jacobian_rows[:, None] * jacobian_rows[None]).sum(2)
     det = gram[0, 0].clamp(min=0)
     while gram.shape[0] > 1:
         pivot = gram[0, 0].clamp(min=1e-12)

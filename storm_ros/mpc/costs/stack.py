@@ -14,6 +14,7 @@ term applies whenever the task is balance, the ball term once a ball state is se
 from typing import Callable
 
 from storm_ros.mpc.costs.ball import BallCost
+from storm_ros.mpc.costs.collision_steps import CheckedRollout, CollisionSteps
 from storm_ros.mpc.costs.joint_limits import joint_limit_cost, soft_bounds
 from storm_ros.mpc.costs.manipulability import manipulability_cost
 from storm_ros.mpc.costs.pose import PoseCost
@@ -24,7 +25,7 @@ from storm_ros.mpc.settings import MPPISettings
 from storm_ros.robot.model import RobotKinematics
 import torch
 
-CollisionTerm = Callable[[Rollout], torch.Tensor]
+CollisionTerm = Callable[[CheckedRollout], torch.Tensor]
 
 
 class CostStack:
@@ -42,46 +43,63 @@ class CostStack:
         self._acceleration = tensor(model.limits.acceleration)
         self.self_collision = self_collision
         self.scene_collision = scene_collision
+        self.collision_steps = CollisionSteps(kinematics)
         self.ball: BallCost | None = None
 
     def needs_spheres(self, settings: MPPISettings) -> bool:
-        """Whether a collision term will ask for sphere centres."""
+        """Whether the rollout's kinematics should hold the sphere centres of every step."""
         active = self.self_collision is not None or self.scene_collision is not None
-        return active and settings.collision_weight > 0
+        every_step = len(CollisionSteps.checked(
+            settings.horizon, settings.collision_first_steps,
+            settings.collision_step_stride)) == settings.horizon
+        return active and every_step and settings.collision_weight > 0
 
     def __call__(self, rollout: Rollout, settings: MPPISettings):
         """Return the total cost (K, H) and the weighted terms {name: (K, H)}."""
+        terms = {name: term() for name, term in self.deferred(rollout, settings).items()}
+        return sum(terms.values()), terms
+
+    def deferred(self, rollout: Rollout,
+                 settings: MPPISettings) -> dict[str, Callable[[], torch.Tensor]]:
+        """
+        Return the active weighted terms as calls {name: () -> (K, H)}, in order.
+
+        The checked steps of the collision terms are built here, once for both
+        (``scripts/bench mppi`` times each call and that step apart).
+        """
         k, h = rollout.shape
         s = settings
         kin = rollout.kinematics
         terms = {
-            'pose': self.pose(kin.ee_pose12, s.pose_position_weight, s.pose_orientation_weight,
-                              s.orientation_axis_weights, s.position_axis_weights,
-                              s.pose_norm).view(k, h),
+            'pose': lambda: self.pose(kin.ee_pose12, s.pose_position_weight,
+                                      s.pose_orientation_weight, s.orientation_axis_weights,
+                                      s.position_axis_weights, s.pose_norm).view(k, h),
         }
         if s.stop_weight > 0:
-            terms['stop'] = s.stop_weight * stop_cost(
+            terms['stop'] = lambda: s.stop_weight * stop_cost(
                 rollout.qd, rollout.time_left, s.stop_acceleration_fraction * self._acceleration)
         if s.velocity_weight > 0:
-            terms['velocity'] = s.velocity_weight * velocity_cost(rollout.qd)
+            terms['velocity'] = lambda: s.velocity_weight * velocity_cost(rollout.qd)
         if s.joint_limit_weight > 0:
             position = soft_bounds(self._lower, self._upper, s.joint_limit_margin)
             velocity = soft_bounds(-self._velocity, self._velocity, s.joint_limit_margin)
-            terms['joint_limits'] = s.joint_limit_weight * joint_limit_cost(
+            terms['joint_limits'] = lambda: s.joint_limit_weight * joint_limit_cost(
                 rollout.q, rollout.qd, position, velocity)
         if s.manipulability_weight > 0 and kin.jacobian is not None:
-            jacobian_rows = kin.jacobian.permute(1, 2, 0)
-            terms['manipulability'] = s.manipulability_weight * manipulability_cost(
-                jacobian_rows, s.manipulability_threshold).view(k, h)
-        if s.collision_weight > 0:
-            for name, term in (('self_collision', self.self_collision),
-                               ('scene_collision', self.scene_collision)):
-                if term is not None:
-                    terms[name] = s.collision_weight * term(rollout)
+            terms['manipulability'] = lambda: s.manipulability_weight * manipulability_cost(
+                kin.jacobian.permute(1, 2, 0), s.manipulability_threshold).view(k, h)
+        collision = [(name, term) for name, term in (('self_collision', self.self_collision),
+                                                     ('scene_collision', self.scene_collision))
+                     if term is not None]
+        if s.collision_weight > 0 and collision:
+            checked, owner = self.collision_steps(rollout, s.collision_first_steps,
+                                                  s.collision_step_stride)
+            for name, term in collision:
+                terms[name] = lambda term=term: s.collision_weight * term(checked)[:, owner]
         if s.task == 'balance' and self.ball is not None:
-            terms['tray_tilt'] = s.tray_tilt_weight * self.ball.tilt_excess(
+            terms['tray_tilt'] = lambda: s.tray_tilt_weight * self.ball.tilt_excess(
                 kin.ee_pose12, s.tray_tilt_limit).view(k, h)
             if self.ball.active:
-                terms['ball'] = s.ball_weight * self.ball.distance(kin.ee_pose12, rollout.dt)
-        total = sum(terms.values())
-        return total, terms
+                terms['ball'] = lambda: s.ball_weight * self.ball.distance(kin.ee_pose12,
+                                                                           rollout.dt)
+        return terms

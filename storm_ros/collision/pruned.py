@@ -1,0 +1,204 @@
+"""
+Analytic self-collision over the sphere pairs that decide it (``scripts/prune_self_collision``).
+
+Of the 644 checked sphere pairs of the Panda's sphere model most never hold a
+configuration's largest penetration while that penetration matters to the
+cost (above -``PRUNE_BAND``): two spheres further along the same links are
+always closer. ``select_pairs`` keeps the pairs that hold it for at least one
+of a large labelled set (the jointNERF training mixture); the model then
+computes the analytic penetration over those pairs only, from the sphere
+centres the scene term needs anyway. It is exact where it keeps a pair, so it
+never flags a configuration the full model clears.
+
+The pairs file (YAML) holds sphere index pairs and a fingerprint of the sphere
+model and kinematics they were chosen for: loading refuses a file made for
+another sphere file or URDF (PairsError).
+"""
+
+import argparse
+import hashlib
+from pathlib import Path
+import time
+
+import numpy as np
+from storm_ros.collision.base import SelfCollisionModel
+from storm_ros.data import data_path, DataFileError
+from storm_ros.robot.model import RobotModel
+from storm_ros.runtime import configure_torch
+import torch
+from tqdm import tqdm
+import yaml
+
+DEFAULT_PAIRS = 'config/self_collision/pruned_pairs.yaml'
+PRUNE_BAND = 0.03  # m: a pair is kept if it holds the largest penetration above -PRUNE_BAND
+CHUNK = 1024  # configurations per pass: temporaries stay in cache (fastest of 256..4096)
+
+
+class PairsError(RuntimeError):
+    """A pruned-pairs file is missing or unusable: ``path`` and ``reason`` say why."""
+
+    def __init__(self, path, reason: str):
+        super().__init__(f'pruned sphere pairs {path}: {reason}')
+        self.path = path
+        self.reason = reason
+
+
+def fingerprint(robot: RobotModel) -> str:
+    """Return a digest of the sphere model and of the sphere centres at the ready pose."""
+    spheres = robot.spheres
+    first, second, _ = spheres.self_collision_sphere_pairs()
+    centres = robot.kinematics(dtype=torch.float64)(
+        torch.as_tensor(robot.ready[None]), jacobian=False).sphere_centers.numpy()
+    digest = hashlib.sha256()
+    for array in (spheres.radius, first, second, np.round(centres, 6)):
+        digest.update(np.ascontiguousarray(array, np.float64).tobytes())
+    digest.update('|'.join(spheres.link).encode())
+    return digest.hexdigest()[:16]
+
+
+def select_pairs(robot: RobotModel, q: np.ndarray, labels: np.ndarray,
+                 batch: int = 50_000, progress: bool = False) -> np.ndarray:
+    """
+    Return the sphere pairs (P', 2) that hold the largest penetration of some q.
+
+    q (N, n) rad with their analytic labels (N,) m; only configurations with a
+    label above -PRUNE_BAND count.
+    """
+    first, second, _ = robot.spheres.self_collision_sphere_pairs()
+    kinematics = robot.kinematics()
+    radius_sum = (kinematics.sphere_radius[first] + kinematics.sphere_radius[second])[:, None]
+    used = np.zeros(len(first), bool)
+    with torch.inference_mode():
+        for start in tqdm(range(0, len(q), batch), desc='pairs', unit='batch',
+                          disable=not progress):
+            near = labels[start:start + batch] > -PRUNE_BAND
+            rows = kinematics(torch.as_tensor(q[start:start + batch][near]),
+                              jacobian=False).sphere_centers.permute(1, 2, 0)
+            if rows.shape[-1]:
+                distance = (rows[first] - rows[second]).square().sum(1).sqrt()
+                used[(radius_sum - distance).argmax(0).numpy()] = True
+    return np.stack([first[used], second[used]], axis=1)
+
+
+def save_pairs(path: str | Path, robot: RobotModel, pairs: np.ndarray, report: dict) -> None:
+    """Write the pairs (P, 2) with the robot's fingerprint and a report mapping to path."""
+    content = {'fingerprint': fingerprint(robot), 'report': report,
+               'pairs': [[int(i), int(j)] for i, j in pairs]}
+    Path(path).write_text(yaml.safe_dump(content, sort_keys=False, width=100,
+                                         default_flow_style=None))
+
+
+def load_pairs(robot: RobotModel, path: str | Path | None = None) -> np.ndarray:
+    """Read the pairs (P, 2) of a pairs file (default: the shipped one) made for robot."""
+    if path is None:
+        try:
+            path = data_path(DEFAULT_PAIRS)
+        except DataFileError as exc:
+            raise PairsError(DEFAULT_PAIRS, f'missing: {exc}') from exc
+    try:
+        content = yaml.safe_load(Path(path).read_text())
+        pairs = np.array(content['pairs'], dtype=int).reshape(-1, 2)
+        made_for = content['fingerprint']
+    except (OSError, yaml.YAMLError, TypeError, KeyError, ValueError) as exc:
+        raise PairsError(path, f'unreadable: {type(exc).__name__}: {exc}') from exc
+    if made_for != fingerprint(robot):
+        raise PairsError(path, 'made for another sphere model or URDF; run '
+                               'scripts/prune_self_collision')
+    if len(pairs) == 0 or pairs.min() < 0 or pairs.max() >= len(robot.spheres.link):
+        raise PairsError(path, 'sphere indices out of range')
+    return pairs
+
+
+class PrunedSelfCollision(SelfCollisionModel):
+    """The analytic penetration over a subset of sphere pairs, from sphere centres."""
+
+    kind = 'pruned'
+    uses_sphere_centers = True
+
+    def __init__(self, robot: RobotModel, pairs: np.ndarray, device: str | torch.device = 'cpu',
+                 dtype: torch.dtype = torch.float32, margin: float = 0.0):
+        super().__init__(margin)
+        self.kinematics = robot.kinematics(device, dtype)
+        self.sphere_count = len(robot.spheres.link)
+        device = self.kinematics.device
+        self._first = torch.as_tensor(pairs[:, 0], device=device)
+        self._second = torch.as_tensor(pairs[:, 1], device=device)
+        radius = self.kinematics.sphere_radius
+        self._radius_sum = (radius[self._first] + radius[self._second])[:, None]
+
+    @classmethod
+    def load(cls, robot: RobotModel, path: str | Path | None = None,
+             device: str | torch.device = 'cpu', dtype: torch.dtype = torch.float32,
+             margin: float = 0.0) -> 'PrunedSelfCollision':
+        """Load the pairs file (default: shipped) made for robot; PairsError if unusable."""
+        return cls(robot, load_pairs(robot, path), device, dtype, margin)
+
+    @property
+    def pair_count(self) -> int:
+        """Return the number of sphere pairs checked."""
+        return len(self._first)
+
+    def penetration(self, q: torch.Tensor,
+                    sphere_centers: torch.Tensor | None = None) -> torch.Tensor:
+        """
+        Return the largest penetration d (...) m over the kept pairs of q (..., n) rad.
+
+        sphere_centers (B, S, 3) m as KinematicsResult holds them (a view of
+        (S, 3, B) storage, read without a copy); computed from q when None.
+        """
+        batch = q[..., 0].numel()
+        if sphere_centers is None:
+            sphere_centers = self.kinematics(q.reshape(-1, q.shape[-1]),
+                                             jacobian=False).sphere_centers
+        if sphere_centers.shape != (batch, self.sphere_count, 3):
+            raise ValueError(f'sphere_centers must be ({batch}, {self.sphere_count}, 3), '
+                             f'got {tuple(sphere_centers.shape)}')
+        rows = sphere_centers.permute(1, 2, 0)
+        out = torch.empty(batch, dtype=rows.dtype, device=rows.device)
+        for start in range(0, batch, CHUNK):
+            part = rows[..., start:start + CHUNK]
+            delta = part.index_select(0, self._first).sub_(part.index_select(0, self._second))
+            delta.square_()
+            distance = delta[:, 0].add_(delta[:, 1]).add_(delta[:, 2]).sqrt_()
+            torch.amax(torch.sub(self._radius_sum, distance, out=distance), 0,
+                       out=out[start:start + CHUNK])
+        return out.view(q.shape[:-1])
+
+
+def main(argv=None) -> None:
+    """Select the pairs from the jointNERF training mixture, check them, write the file."""
+    from storm_ros.collision.analytic import AnalyticSelfCollision
+    from storm_ros.collision.dataset import make_dataset
+    from storm_ros.collision.metrics import accuracy, HELD_OUT_SEED
+    from storm_ros.collision.train import TrainConfig
+
+    parser = argparse.ArgumentParser(prog='scripts/prune_self_collision', description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument('--seed', type=int, default=TrainConfig.seed)
+    parser.add_argument('--output', type=Path, default=Path(DEFAULT_PAIRS))
+    args = parser.parse_args(argv)
+    configure_torch()
+    robot = RobotModel.load()
+    config = TrainConfig()
+    started = time.perf_counter()
+    q, labels = make_dataset(robot, config.mixture, args.seed)
+    pairs = select_pairs(robot, q, labels, progress=True)
+    seconds = time.perf_counter() - started
+    held_q, held_labels = make_dataset(robot, config.mixture.scaled(config.held_out),
+                                       HELD_OUT_SEED)
+    model = PrunedSelfCollision(robot, pairs)
+    with torch.inference_mode():
+        predicted = model.penetration(torch.as_tensor(held_q)).numpy()
+    band = held_labels > -PRUNE_BAND
+    report = {'seed': args.seed, 'configurations': len(q), 'seconds': round(seconds, 1),
+              'pairs_kept': len(pairs),
+              'pairs_checked': AnalyticSelfCollision(robot).distance.pair_count,
+              'held_out': accuracy(predicted, held_labels),
+              'held_out_max_error_in_band_m': float(
+                  np.abs(predicted - held_labels)[band].max())}
+    save_pairs(args.output, robot, pairs, report)
+    print(yaml.safe_dump(report, sort_keys=False))
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,153 @@
+"""
+The horizon steps the collision terms check, and a swept margin for the others.
+
+The collision terms (Eq 5, Eq 6) cost most of an MPPI iteration, so they run
+on a subset of the horizon: each of the first ``first`` steps, then every
+``stride``-th step, and the last one. Every step is assigned the nearest
+checked step (ties: the later one), whose cost it takes. So that no contact
+slips between checked steps, each checked configuration is inflated by how far
+any sphere can be from where it is at the steps assigned to it: by the
+triangle inequality along the kinematic chain, a sphere s moves at most
+
+    sum_j lever[j, s] * max_h |q_h,j - q_c,j|     (m)
+
+between the checked configuration q_c and any assigned q_h, with lever[j, s]
+the largest distance of s from the axis of joint j (the chain's link lengths
+from joint j to s; 0 for a joint that does not move s). The self-collision
+inflation counts only the joints that move one sphere of a checked pair
+relative to the other (joints above both move them together), with the
+largest lever over the pairs.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+from storm_ros.robot.model import KinematicsResult, RobotKinematics
+import torch
+
+
+@dataclass
+class CheckedRollout:
+    """
+    The checked steps of K rollouts: what the collision terms see.
+
+    q (K, C, n) rad; kinematics of the K*C configurations (row k*C + c) with
+    sphere centres; sphere_inflation (K*C, S) m and self_inflation (K, C) m:
+    the swept margins (a zero scalar when every step is checked).
+    """
+
+    q: torch.Tensor
+    kinematics: KinematicsResult
+    sphere_inflation: torch.Tensor
+    self_inflation: torch.Tensor
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """(K, C)."""
+        return self.q.shape[0], self.q.shape[1]
+
+
+def lever_arms(kinematics: RobotKinematics) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Return the sphere levers (n, S) and the self-collision levers (n,), m per rad.
+
+    The distance between consecutive joint origins along the chain and from
+    the last joint to a sphere centre does not depend on q, so one
+    configuration gives the bound for all.
+    """
+    model = kinematics.model
+    tree = model.tree
+    q = torch.as_tensor(model.ready[None], dtype=torch.float64)
+    chain = kinematics.chain
+    frames = type(chain)(tree, 'cpu', torch.float64).frames(q)
+    origins = frames.joint_origin[:, :, 0].numpy().T  # (n, 3)
+    centres = kinematics(q.to(kinematics.dtype), jacobian=False).sphere_centers[0]
+    centres = centres.double().numpy()
+    n, count = model.dof, len(centres)
+    moves = np.zeros((n, count), bool)
+    levers = np.zeros((n, count))
+    for s, link in enumerate(model.spheres.link):
+        frames_above = tree.frame_ancestors(tree.link_frame[link])
+        joints = [j for j in range(n) if j + 1 in frames_above]
+        reach = np.linalg.norm(centres[s] - origins[joints[-1]]) if joints else 0.0
+        for above, below in zip(reversed(joints[:-1]), reversed(joints[1:])):
+            levers[below, s] = reach
+            reach += np.linalg.norm(origins[below] - origins[above])
+        if joints:
+            levers[joints[0], s] = reach
+        moves[joints, s] = True
+    first, second, _ = model.spheres.self_collision_sphere_pairs()
+    relative = moves[:, first] != moves[:, second]
+    pair_levers = np.where(relative, np.maximum(levers[:, first], levers[:, second]), 0.0)
+    return levers, pair_levers.max(axis=1, initial=0.0)
+
+
+class CollisionSteps:
+    """Choose the checked steps of a horizon and build their CheckedRollout."""
+
+    def __init__(self, kinematics: RobotKinematics):
+        self.kinematics = kinematics
+        levers, self_levers = lever_arms(kinematics)
+        self._levers = kinematics.chain.tensor(levers)
+        self._self_levers = kinematics.chain.tensor(self_levers)
+        self._layout = None
+        self._columns_of = None
+
+    @staticmethod
+    def checked(horizon: int, first: int, stride: int) -> np.ndarray:
+        """Return the checked step indices (C,), ascending."""
+        steps = set(range(min(first, horizon))) | set(range(first + stride - 1, horizon, stride))
+        return np.array(sorted(steps | {horizon - 1}))
+
+    def layout(self, horizon: int, first: int, stride: int) -> tuple[torch.Tensor, torch.Tensor]:
+        """Return the checked steps (C,) and each step's nearest checked step's index (H,)."""
+        key = (horizon, first, stride)
+        if self._layout is None or self._layout[0] != key:
+            checked = self.checked(horizon, first, stride)
+            distance = np.abs(np.arange(horizon)[:, None] - checked[None, :])
+            # Ties go to the later checked step: argmin picks the first minimum.
+            owner = distance.shape[1] - 1 - np.argmin(distance[:, ::-1], axis=1)
+            device = self._levers.device
+            self._layout = key, (torch.as_tensor(checked, device=device),
+                                 torch.as_tensor(owner, device=device))
+        return self._layout[1]
+
+    def _columns(self, k: int, h: int) -> torch.Tensor:
+        """Return the batch columns (K*C,) of the checked steps of the layout, rows k*H + h."""
+        key = (k, self._layout[0])
+        if self._columns_of is None or self._columns_of[0] != key:
+            checked = self._layout[1][0]
+            rows = torch.arange(k, device=checked.device)[:, None] * h
+            self._columns_of = key, (rows + checked).reshape(-1)
+        return self._columns_of[1]
+
+    def __call__(self, rollout, first: int, stride: int) -> tuple[CheckedRollout, torch.Tensor]:
+        """
+        Return the CheckedRollout of a Rollout and the owner map (H,).
+
+        A cost (K, C) of the checked steps becomes the cost (K, H) of every
+        step as ``cost[:, owner]``.
+        """
+        k, h = rollout.shape
+        checked, owner = self.layout(h, first, stride)
+        n = rollout.q.shape[-1]
+        whole = rollout.kinematics
+        if len(checked) == h and whole.sphere_centers is not None:
+            kinematics = whole
+            q = rollout.q
+        else:
+            q = rollout.q[:, checked]
+            frames = whole.frames.columns(self._columns(k, h))
+            kinematics = KinematicsResult(None, None, self.kinematics.sphere_centers(frames),
+                                          frames)
+        if len(checked) == h:
+            sphere_inflation = torch.zeros((), dtype=q.dtype, device=q.device)
+            self_inflation = sphere_inflation
+        else:
+            swing = (rollout.q - q[:, owner]).abs_()
+            largest = torch.zeros_like(q).scatter_reduce_(
+                1, owner[None, :, None].expand(k, h, n), swing, 'amax')
+            flat = largest.view(-1, n)
+            sphere_inflation = flat @ self._levers
+            self_inflation = (flat @ self._self_levers).view(k, -1)
+        return CheckedRollout(q, kinematics, sphere_inflation, self_inflation), owner

@@ -1,0 +1,66 @@
+"""Collision terms on a subset of the horizon steps, with a swept margin for the others."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from storm_ros.collision.scene_grid import DistanceGrid, SceneCollisionCost
+from storm_ros.mpc.costs.collision_steps import CollisionSteps, lever_arms
+from storm_ros.mpc.rollout import integrate
+from storm_ros.mpc.schedule import time_steps
+import torch
+
+pytestmark = pytest.mark.usefixtures('one_thread')
+
+
+@pytest.fixture(scope='module')
+def kinematics(robot):
+    return robot.kinematics(dtype=torch.float64)
+
+
+def test_checked_steps_and_their_nearest_owner(kinematics):
+    steps = CollisionSteps(kinematics)
+    assert CollisionSteps.checked(12, 2, 3).tolist() == [0, 1, 4, 7, 10, 11]
+    assert CollisionSteps.checked(5, 0, 1).tolist() == [0, 1, 2, 3, 4]
+    checked, owner = steps.layout(12, 2, 3)
+    # Step 2 is one from 1 and two from 4; 3 is one from 4; 5 one from 4; 6 one from 7.
+    assert checked[owner].tolist() == [0, 1, 1, 4, 4, 4, 7, 7, 7, 10, 10, 11]
+
+
+def test_levers_bound_every_sphere_and_pair_displacement(robot, kinematics):
+    levers, self_levers = lever_arms(kinematics)
+    rng = np.random.default_rng(3)
+    q0 = rng.uniform(robot.limits.lower, robot.limits.upper, (2000, robot.dof))
+    q1 = q0 + rng.normal(0.0, 0.2, q0.shape)
+    centres = [kinematics(torch.as_tensor(q), jacobian=False).sphere_centers.numpy()
+               for q in (q0, q1)]
+    step = np.abs(q1 - q0)
+    moved = np.linalg.norm(centres[1] - centres[0], axis=-1)
+    assert np.all(moved <= step @ levers + 1e-9)
+    assert (moved / np.maximum(step @ levers, 1e-12)).max() > 0.5, 'the bound is not loose'
+    first, second, _ = robot.spheres.self_collision_sphere_pairs()
+    relative = [c[:, first] - c[:, second] for c in centres]
+    change = np.linalg.norm(relative[1] - relative[0], axis=-1).max(axis=1)
+    assert np.all(change <= step @ self_levers + 1e-9)
+
+
+def test_a_contact_between_checked_steps_is_caught_by_the_sweep(robot, kinematics):
+    """The hand swings through a small block at an unchecked step only."""
+    dt = time_steps(8, 0.15, 8, 0.15)
+    q0 = torch.as_tensor(robot.ready)
+    accelerations = torch.zeros(1, 8, robot.dof, dtype=torch.float64)
+    accelerations[0, 0, 0] = 5.0 / 0.15  # joint 1 at 5 rad/s: the hand moves 0.2 m a step
+    rollout = integrate(q0, torch.zeros_like(q0), accelerations, dt)
+    rollout.kinematics = kinematics(rollout.q.reshape(-1, robot.dof), jacobian=False)
+    hand = kinematics.link_poses(rollout.q[0], ['panda_hand_tcp'])[1][:, 0].numpy()  # (8, 3)
+    block = hand[2] + np.stack(np.meshgrid(*[np.linspace(-0.01, 0.01, 5)] * 3), -1).reshape(-1, 3)
+    scene = SceneCollisionCost(kinematics, margin=0.0)
+    scene.set_grid(DistanceGrid.from_points(block, (-1.0, -1.0, -0.2), (1.2, 1.0, 1.2), 0.01))
+    steps = CollisionSteps(kinematics)
+    every, owner_all = steps(rollout, 8, 1)
+    assert scene(every)[:, owner_all][0].tolist() == [0, 0, 1, 0, 0, 0, 0, 0]
+    checked, owner = steps(rollout, 1, 3)
+    assert steps.layout(8, 1, 3)[0].tolist() == [0, 3, 6, 7]
+    assert scene(checked)[:, owner][0, 2] == 1, 'the sweep catches the block between checks'
+    unswept = dataclasses.replace(checked, sphere_inflation=torch.zeros(()))
+    assert scene(unswept)[:, owner][0].sum() == 0, 'without the sweep it slips through'

@@ -1,0 +1,69 @@
+"""The pruned analytic self-collision model: exact where it matters, refused when stale."""
+
+import numpy as np
+import pytest
+from storm_ros.collision.analytic import AnalyticSelfCollision
+from storm_ros.collision.dataset import make_dataset
+from storm_ros.collision.factory import make_self_collision
+from storm_ros.collision.metrics import (
+    accuracy, HELD_OUT_SEED, HELD_OUT_SIZE, MIN_RECALL)
+from storm_ros.collision.pruned import (
+    load_pairs, PairsError, PRUNE_BAND, PrunedSelfCollision, save_pairs, select_pairs)
+from storm_ros.collision.train import TrainConfig
+from storm_ros.robot.model import RobotModel, SphereModel
+import torch
+
+pytestmark = pytest.mark.usefixtures('one_thread')
+MAX_FALSE_ALARMS = 0.001  # issue 18: <= 0.1 % flagged of those clear by > 2 cm
+
+
+def test_shipped_pairs_meet_the_bar_and_are_exact_near_contact(robot):
+    pruned = PrunedSelfCollision.load(robot)
+    assert pruned.pair_count < AnalyticSelfCollision(robot).distance.pair_count / 2
+    q, labels = make_dataset(robot, TrainConfig().mixture.scaled(HELD_OUT_SIZE), HELD_OUT_SEED)
+    with torch.inference_mode():
+        predicted = pruned.penetration(torch.as_tensor(q)).numpy()
+    metrics = accuracy(predicted, labels)
+    assert metrics['penetrating_count'] > 5000 and metrics['clear_count'] > 20000
+    assert metrics['recall_penetrating'] >= MIN_RECALL, metrics
+    assert metrics['false_positive_clear'] <= MAX_FALSE_ALARMS, metrics
+    near = labels > -PRUNE_BAND
+    assert np.abs(predicted - labels)[near].max() < 1e-4
+    assert np.all(predicted <= labels + 1e-6), 'a subset of the pairs never penetrates more'
+
+
+def test_selection_keeps_the_deciding_pairs_of_its_data(robot, tmp_path):
+    q, labels = make_dataset(robot, TrainConfig().mixture.scaled(20_000), 7)
+    pairs = select_pairs(robot, q, labels)
+    model = PrunedSelfCollision(robot, pairs)
+    with torch.inference_mode():
+        predicted = model.penetration(torch.as_tensor(q).view(100, 200, -1)).numpy()
+    assert predicted.shape == (100, 200)
+    near = labels > -PRUNE_BAND
+    np.testing.assert_allclose(predicted.ravel()[near], labels[near], atol=1e-5)
+    path = tmp_path / 'pairs.yaml'
+    save_pairs(path, robot, pairs, {'seed': 7})
+    np.testing.assert_array_equal(load_pairs(robot, path), pairs)
+
+
+def test_pairs_made_for_other_spheres_are_refused_and_the_factory_falls_back(robot, tmp_path):
+    spheres = robot.spheres
+    grown = SphereModel(spheres.link, spheres.center, spheres.radius * 1.1,
+                        spheres.ignored_link_pairs, spheres.mask_extra_margin)
+    other = RobotModel(robot.tree, robot.limits, grown, robot.base_link, robot.ee_link,
+                       robot.named_configurations)
+    with pytest.raises(PairsError, match='another sphere model'):
+        PrunedSelfCollision.load(other)
+    broken = tmp_path / 'broken.yaml'
+    broken.write_text('pairs: [1, 2')
+    with pytest.raises(PairsError, match='unreadable'):
+        load_pairs(robot, broken)
+    messages = []
+
+    class Logger:
+        def warning(self, message):
+            messages.append(message)
+
+    model = make_self_collision('pruned', other, logger=Logger(), margin=0.02)
+    assert isinstance(model, AnalyticSelfCollision) and model.margin == 0.02
+    assert len(messages) == 1 and 'scripts/prune_self_collision' in messages[0]
