@@ -47,11 +47,13 @@ mppi_planner:
     manipulability_weight: 10.0
     manipulability_threshold: 0.05
     collision_weight: 1000.0
-    # The collision terms check steps 0..first-1, then every stride-th step and the last;
-    # the others take their nearest checked step's cost, whose spheres are inflated by how
-    # far they can move in between (storm_ros.mpc.costs.collision_steps).
+    # With a stride > 1 the collision terms check steps 0..first-1, then every stride-th
+    # step and the last; the others take their nearest checked step's cost, whose spheres
+    # are inflated by how far they can move in between (storm_ros.mpc.costs.collision_steps).
+    # Every step by default: at stride 3 (30 % faster) the inflation kept the arm out of the
+    # gap between the obstacles (docs/compute.md).
     collision_first_steps: 3
-    collision_step_stride: 3
+    collision_step_stride: 1
     # Task: reach, or balance (ball on the hand-held tray of balance_scene_file; the
     # evaluation's settings are config/balance.yaml).
     task: reach

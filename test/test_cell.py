@@ -117,6 +117,35 @@ def test_parameter_change_takes_effect_and_bad_values_are_refused(cell):
     assert reached is not None, shortfall(monitor, goal, 8.0)
 
 
+GOVERNED = 1500  # particles: several times what fits the control period on these CPUs
+
+
+GOVERNOR_FLOOR = 300  # particles: goal 0 needs more than 100 in 8 s
+
+
+@pytest.mark.cell_parameters({'mppi_planner': {'num_particles': GOVERNED,
+                                               'adaptive_particles': True,
+                                               'min_particles': GOVERNOR_FLOOR}})
+def test_rate_governor_lowers_the_particle_count_and_the_goal_is_reached(cell):
+    """The governor on: the count falls to what holds the period; off: back to num_particles."""
+    _, monitor = cell
+    goal = load_goals()[0]
+    monitor.send_goal(goal['position'], goal['orientation'])
+
+    def in_use():
+        return int(planner_values(monitor).get('particles_in_use', GOVERNED))
+    lowered = monitor.wait_for(lambda: in_use() < GOVERNED / 2 and in_use(), 120.0,
+                               'the governor to lower the particle count')
+    assert lowered >= GOVERNOR_FLOOR
+    reached = monitor.wait_until_reached(goal, timeout=8.0, position_tolerance=2e-3,
+                                         quaternion_tolerance=0.2)
+    assert reached is not None, shortfall(monitor, goal, 8.0) + f'; {in_use()} particles'
+    assert contact_steps(monitor, 'obstacle') == 0
+    result = monitor.set_parameters('mppi_planner', {'adaptive_particles': False})[0]
+    assert result.successful, result.reason
+    monitor.wait_for(lambda: in_use() == GOVERNED, 60.0, 'num_particles back in use')
+
+
 def test_bad_goals_are_refused_and_the_last_good_goal_stays(cell):
     running, monitor = cell
     good = load_goals()[2]
