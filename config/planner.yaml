@@ -70,6 +70,7 @@ mppi_planner:
     scene_collision_mode: binary
     scene_collision_margin: 0.03
     scene_collision_interpolation: nearest
+    compile_kernels: true
     scene_grid_resolution: 0.02
     scene_grid_lower: [-0.3, -0.8, -0.1]
     scene_grid_upper: [1.1, 0.8, 1.2]

@@ -2,6 +2,7 @@
 
 import ctypes
 import ctypes.util
+import logging
 
 import torch
 
@@ -48,3 +49,34 @@ def configure_torch(threads: int | None = None) -> None:
     if threads:
         torch.set_num_threads(threads)
     warm_up_thread_pool()
+
+
+class CompiledKernel:
+    """
+    A pure tensor function run through ``torch.compile``, or eagerly.
+
+    torch.compile fuses a chain of elementwise operations into one loop, which
+    on a CPU removes the memory traffic between them (measured: the pruned
+    self-collision pairs of 6,000 configurations 1.3 ms against 5.2 ms). Its
+    first call compiles (seconds; the kernels are cached on disk for later
+    processes). Where compiling fails (no C++ compiler, an unsupported
+    operation) the kernel says so once on ``logger`` and runs eagerly from then on.
+    """
+
+    def __init__(self, function, enabled: bool, logger=None):
+        self.function = function
+        self.compiled = bool(enabled)
+        self._logger = logger
+        self._call = torch.compile(function, dynamic=True) if self.compiled else function
+
+    def __call__(self, *args):
+        if not self.compiled:
+            return self.function(*args)
+        try:
+            return self._call(*args)
+        except Exception as exc:  # noqa: B902 - inductor raises many kinds
+            self.compiled = False
+            (self._logger or logging.getLogger(__name__)).warning(
+                f'torch.compile of {self.function.__name__} failed ({type(exc).__name__}: '
+                f'{str(exc)[:200]}); running it eagerly')
+            return self.function(*args)

@@ -11,6 +11,7 @@ from storm_ros.collision.pruned import (
     load_pairs, PairsError, PRUNE_BAND, PrunedSelfCollision, save_pairs, select_pairs)
 from storm_ros.collision.train import TrainConfig
 from storm_ros.robot.model import RobotModel, SphereModel
+from storm_ros.runtime import CompiledKernel
 import torch
 
 pytestmark = pytest.mark.usefixtures('one_thread')
@@ -67,3 +68,35 @@ def test_pairs_made_for_other_spheres_are_refused_and_the_factory_falls_back(rob
     model = make_self_collision('pruned', other, logger=Logger(), margin=0.02)
     assert isinstance(model, AnalyticSelfCollision) and model.margin == 0.02
     assert len(messages) == 1 and 'scripts/prune_self_collision' in messages[0]
+
+
+def test_the_compiled_pairs_agree_with_the_eager_ones(robot):
+    eager = PrunedSelfCollision.load(robot)
+    compiled = PrunedSelfCollision.load(robot, compile_kernel=True)
+    compiled.warm_up()
+    q = torch.as_tensor(np.random.default_rng(5).uniform(
+        robot.limits.lower, robot.limits.upper, (3000, robot.dof)), dtype=torch.float32)
+    with torch.inference_mode():
+        np.testing.assert_allclose(compiled.penetration(q), eager.penetration(q), atol=1e-6)
+
+
+def test_a_kernel_that_cannot_compile_warns_once_and_runs_eagerly(monkeypatch):
+    from torch._inductor import config
+
+    monkeypatch.setattr(config.cpp, 'cxx', ('/nonexistent/c++',))
+    monkeypatch.setattr(config, 'fx_graph_cache', False)
+    messages = []
+
+    class Logger:
+        def warning(self, message):
+            messages.append(message)
+
+    def doubled_cosine(x):
+        return 2.0 * torch.cos(x) + 0.5
+
+    kernel = CompiledKernel(doubled_cosine, True, Logger())
+    x = torch.linspace(0.0, 1.0, 1000)
+    for _ in range(3):
+        assert torch.equal(kernel(x), doubled_cosine(x))
+    assert not kernel.compiled
+    assert len(messages) == 1 and 'doubled_cosine' in messages[0] and 'eagerly' in messages[0]

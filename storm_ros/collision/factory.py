@@ -19,7 +19,8 @@ DEFAULT_KIND = 'pruned'
 def make_self_collision(kind: str = DEFAULT_KIND, robot: RobotModel | None = None,
                         device: str | torch.device = 'cpu', dtype: torch.dtype = torch.float32,
                         margin: float = 0.0, weights: str | Path | None = None,
-                        fallback_to_analytic: bool = True, logger=None) -> SelfCollisionModel:
+                        fallback_to_analytic: bool = True, logger=None,
+                        compile_kernel: bool = False) -> SelfCollisionModel:
     """
     Return the self-collision model ``kind`` (one of KINDS) of robot.
 
@@ -28,15 +29,19 @@ def make_self_collision(kind: str = DEFAULT_KIND, robot: RobotModel | None = Non
     shipped one). When that file cannot be used, fallback_to_analytic returns
     the analytic model after one warning on logger (anything with
     ``.warning(str)``, e.g. an rclpy logger; default: this module's logging
-    logger); otherwise the WeightsError or PairsError is raised.
+    logger); otherwise the WeightsError or PairsError is raised. compile_kernel:
+    run the pruned model's pairs through torch.compile (runtime.CompiledKernel).
     """
     if kind not in KINDS:
         raise ValueError(f'self-collision kind {kind!r} is not one of {KINDS}')
     robot = robot or RobotModel.load()
-    loaders = {'learned': LearnedSelfCollision.load, 'pruned': PrunedSelfCollision.load}
+    loaders = {'learned': lambda: LearnedSelfCollision.load(robot, weights, device, dtype,
+                                                            margin),
+               'pruned': lambda: PrunedSelfCollision.load(robot, weights, device, dtype, margin,
+                                                          compile_kernel, logger)}
     if kind in loaders:
         try:
-            return loaders[kind](robot, weights, device, dtype, margin)
+            return loaders[kind]()
         except (WeightsError, PairsError) as exc:
             if not fallback_to_analytic:
                 raise

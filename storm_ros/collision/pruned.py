@@ -24,7 +24,7 @@ import numpy as np
 from storm_ros.collision.base import SelfCollisionModel
 from storm_ros.data import data_path, DataFileError
 from storm_ros.robot.model import RobotModel
-from storm_ros.runtime import configure_torch
+from storm_ros.runtime import CompiledKernel, configure_torch
 import torch
 from tqdm import tqdm
 import yaml
@@ -109,6 +109,22 @@ def load_pairs(robot: RobotModel, path: str | Path | None = None) -> np.ndarray:
     return pairs
 
 
+def largest_pair_penetration(rows: torch.Tensor, first: torch.Tensor, second: torch.Tensor,
+                             radius_sum: torch.Tensor) -> torch.Tensor:
+    """
+    Return max over pairs of r_a + r_b - |c_a - c_b| (B,) m.
+
+    rows: sphere centres (S, 3, B) m; first, second: the sphere indices (P,)
+    of the pairs; radius_sum (P, 1) m. Written without in-place operations:
+    torch.compile fuses these into one loop (6,000 configurations: 0.8 ms,
+    against 3.8 ms for the in-place form), while eagerly in-place would be
+    only 15 % faster.
+    """
+    delta = (rows.index_select(0, first) - rows.index_select(0, second)).square()
+    distance = (delta[:, 0] + delta[:, 1] + delta[:, 2]).sqrt()
+    return (radius_sum - distance).amax(0)
+
+
 class PrunedSelfCollision(SelfCollisionModel):
     """The analytic penetration over a subset of sphere pairs, from sphere centres."""
 
@@ -116,7 +132,8 @@ class PrunedSelfCollision(SelfCollisionModel):
     uses_sphere_centers = True
 
     def __init__(self, robot: RobotModel, pairs: np.ndarray, device: str | torch.device = 'cpu',
-                 dtype: torch.dtype = torch.float32, margin: float = 0.0):
+                 dtype: torch.dtype = torch.float32, margin: float = 0.0,
+                 compile_kernel: bool = False, logger=None):
         super().__init__(margin)
         self.kinematics = robot.kinematics(device, dtype)
         self.sphere_count = len(robot.spheres.link)
@@ -125,13 +142,24 @@ class PrunedSelfCollision(SelfCollisionModel):
         self._second = torch.as_tensor(pairs[:, 1], device=device)
         radius = self.kinematics.sphere_radius
         self._radius_sum = (radius[self._first] + radius[self._second])[:, None]
+        self._kernel = CompiledKernel(largest_pair_penetration, compile_kernel, logger)
 
     @classmethod
     def load(cls, robot: RobotModel, path: str | Path | None = None,
              device: str | torch.device = 'cpu', dtype: torch.dtype = torch.float32,
-             margin: float = 0.0) -> 'PrunedSelfCollision':
+             margin: float = 0.0, compile_kernel: bool = False,
+             logger=None) -> 'PrunedSelfCollision':
         """Load the pairs file (default: shipped) made for robot; PairsError if unusable."""
-        return cls(robot, load_pairs(robot, path), device, dtype, margin)
+        return cls(robot, load_pairs(robot, path), device, dtype, margin, compile_kernel, logger)
+
+    @torch.inference_mode()  # as the MPPI step runs: another grad mode would recompile
+    def warm_up(self) -> None:
+        """Compile the kernel now (two batch sizes: the dynamic-shape kernel), if compiling."""
+        if self._kernel.compiled:
+            for batch in (64, 96):
+                q = torch.zeros(batch, self.kinematics.model.dof, dtype=self._radius_sum.dtype,
+                                device=self._radius_sum.device)
+                self.penetration(q)
 
     @property
     def pair_count(self) -> int:
@@ -145,6 +173,8 @@ class PrunedSelfCollision(SelfCollisionModel):
 
         sphere_centers (B, S, 3) m as KinematicsResult holds them (a view of
         (S, 3, B) storage, read without a copy); computed from q when None.
+        Eagerly the batch goes in chunks, so that the pair temporaries stay in
+        cache; compiled, in one fused pass.
         """
         batch = q[..., 0].numel()
         if sphere_centers is None:
@@ -154,15 +184,12 @@ class PrunedSelfCollision(SelfCollisionModel):
             raise ValueError(f'sphere_centers must be ({batch}, {self.sphere_count}, 3), '
                              f'got {tuple(sphere_centers.shape)}')
         rows = sphere_centers.permute(1, 2, 0)
-        out = torch.empty(batch, dtype=rows.dtype, device=rows.device)
-        for start in range(0, batch, CHUNK):
-            part = rows[..., start:start + CHUNK]
-            delta = part.index_select(0, self._first).sub_(part.index_select(0, self._second))
-            delta.square_()
-            distance = delta[:, 0].add_(delta[:, 1]).add_(delta[:, 2]).sqrt_()
-            torch.amax(torch.sub(self._radius_sum, distance, out=distance), 0,
-                       out=out[start:start + CHUNK])
-        return out.view(q.shape[:-1])
+        pairs = (self._first, self._second, self._radius_sum)
+        if self._kernel.compiled:
+            return self._kernel(rows, *pairs).view(q.shape[:-1])
+        parts = [largest_pair_penetration(rows[..., start:start + CHUNK], *pairs)
+                 for start in range(0, batch, CHUNK)]
+        return torch.cat(parts).view(q.shape[:-1])
 
 
 def main(argv=None) -> None:

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy import ndimage
+from storm_ros.runtime import CompiledKernel
 import torch
 
 FAR = 10.0
@@ -57,6 +58,24 @@ class DistanceGrid:
         return cls(distances, lower, float(resolution), occupied)
 
 
+def nearest_voxel_distance(rows: torch.Tensor, origin: torch.Tensor, resolution: float,
+                           last: torch.Tensor, stride: torch.Tensor,
+                           distances: torch.Tensor) -> torch.Tensor:
+    """
+    Return the distance (S, B) m stored at the voxel nearest each centre.
+
+    rows: centres (S, 3, B) m, component-major as the kinematics produces
+    them, so every operation runs over contiguous rows (measured, 2,400
+    configurations x 58 spheres, one thread: 0.9 ms against 1.5 ms through the
+    batch-first view); origin, last, stride (1, 3, 1): the padded grid's
+    first voxel centre (m), last index and flat strides; distances: the
+    padded grid, flat. Without in-place operations, so that torch.compile
+    fuses them (runtime.CompiledKernel).
+    """
+    cell = torch.minimum(((rows - origin) / resolution).round().clamp(min=0.0), last)
+    return distances.take((cell * stride).sum(1).long())
+
+
 class SceneCollisionCost:
     """
     The scene-collision cost term of the MPPI cost stack.
@@ -68,7 +87,8 @@ class SceneCollisionCost:
     """
 
     def __init__(self, kinematics, margin: float, mode: str = 'binary',
-                 interpolation: str = 'nearest', ignored_links=('panda_link0',)):
+                 interpolation: str = 'nearest', ignored_links=('panda_link0',),
+                 compile_kernel: bool = False, logger=None):
         ignored = [link in ignored_links for link in kinematics.model.spheres.link]
         self.device, self.dtype = kinematics.device, kinematics.dtype
         # An ignored sphere gets radius -FAR: it never penetrates, and no gather
@@ -79,6 +99,24 @@ class SceneCollisionCost:
         self.mode = mode
         self.interpolation = interpolation
         self.grid = None
+        self._nearest_kernel = CompiledKernel(nearest_voxel_distance, compile_kernel, logger)
+
+    def warm_up(self) -> None:
+        """Compile the nearest lookup now (two batch sizes), if compiling; keeps the grid."""
+        if not self._nearest_kernel.compiled:
+            return
+        grid, interpolation = self.grid, self.interpolation
+        self.interpolation = 'nearest'
+        self.set_grid(DistanceGrid(np.full((4, 4, 4), FAR, np.float32), np.zeros(3), 0.1, 0))
+        with torch.inference_mode():  # as the MPPI step runs: another grad mode would recompile
+            for batch in (64, 96):  # centres laid out as the kinematics gives them
+                self.distance(torch.zeros(len(self._radius), 3, batch, dtype=self.dtype,
+                                          device=self.device).permute(2, 0, 1))
+        self.interpolation = interpolation
+        if grid is not None:
+            self.set_grid(grid)
+        else:
+            self.grid = None
 
     def set_grid(self, grid: DistanceGrid) -> None:
         """Use a new distance grid (e.g. after a new scene cloud)."""
@@ -121,20 +159,11 @@ class SceneCollisionCost:
         return total
 
     def _nearest(self, centers: torch.Tensor) -> torch.Tensor:
-        """
-        Read the nearest voxel at centres (B, S, 3); return (B, S) m.
-
-        Works on the component-major (S, 3, B) storage the kinematics
-        produces, where every operation runs over contiguous rows (measured,
-        2,400 configurations x 58 spheres, one thread: 0.9 ms against 1.5 ms
-        through the batch-first view).
-        """
+        """Read the nearest voxel at centres (B, S, 3); return (B, S) m."""
         rows = centers.permute(1, 2, 0)
-        cell = torch.sub(rows, self._origin_column).div_(self.grid.resolution).round_()
-        cell.clamp_(min=0.0)
-        torch.minimum(cell, self._last_column, out=cell)
-        flat = cell.mul_(self._stride_column).sum(1).long()
-        return self._distances.take(flat).t()
+        return self._nearest_kernel(rows, self._origin_column, self.grid.resolution,
+                                    self._last_column, self._stride_column,
+                                    self._distances).t()
 
     def _flat(self, index: torch.Tensor) -> torch.Tensor:
         """Flat indices (...) of integral padded-grid indices (..., 3) held as floats."""

@@ -50,10 +50,14 @@ class Planner:
             self.controller.costs.self_collision = SelfCollisionTerm(make_self_collision(
                 collision.self_collision_model, self.robot, kinematics.device,
                 kinematics.dtype, collision.self_collision_margin,
-                fallback_to_analytic=collision.self_collision_fallback, logger=logger))
+                fallback_to_analytic=collision.self_collision_fallback, logger=logger,
+                compile_kernel=collision.compile_kernels))
         self.scene = SceneCollisionCost(kinematics, collision.scene_collision_margin,
                                         collision.scene_collision_mode,
-                                        collision.scene_collision_interpolation)
+                                        collision.scene_collision_interpolation,
+                                        compile_kernel=collision.compile_kernels,
+                                        logger=logger)
+        self._warm_up_kernels()
         self._apply_collision(collision)
         self._pose = self.robot.kinematics(dtype=torch.float64)
         tray = Scene.load(settings.balance_scene_file).tray
@@ -63,6 +67,13 @@ class Planner:
             self.controller.costs.ball = BallCost(tray, kinematics.device, kinematics.dtype)
         self.ball = None
         self.sent = deque(maxlen=SENT_PLANS)  # recent plans as JointCommands, oldest first
+
+    def _warm_up_kernels(self) -> None:
+        """Compile the collision kernels now, not in the first plans (no-op when eager)."""
+        self_term = self.controller.costs.self_collision
+        if self_term is not None and hasattr(self_term.model, 'warm_up'):
+            self_term.model.warm_up()
+        self.scene.warm_up()
 
     def _apply_collision(self, collision: CollisionSettings) -> None:
         self.collision = collision

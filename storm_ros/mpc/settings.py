@@ -157,6 +157,10 @@ class CollisionSettings:
                                             'contact (m)', 0.0, 0.2)
     scene_collision_interpolation: str = setting('distance-grid lookup',
                                                  choices=('nearest', 'trilinear'))
+    compile_kernels: bool = setting('run the pruned self-collision pairs and the nearest '
+                                    'scene lookup through torch.compile (a few seconds at '
+                                    'start-up, cached on disk; eager if it fails)',
+                                    read_only=True)
     scene_grid_resolution: float = setting('voxel size of the scene distance grid (m)',
                                            0.005, 0.2)
     scene_grid_lower: list[float] = setting('minimum corner of the scene grid in '
