@@ -52,17 +52,17 @@ def lever_arms(kinematics: RobotKinematics) -> tuple[np.ndarray, np.ndarray]:
     Return the sphere levers (n, S) and the self-collision levers (n,), m per rad.
 
     The distance between consecutive joint origins along the chain and from
-    the last joint to a sphere centre does not depend on q, so one
-    configuration gives the bound for all.
+    the last joint to a sphere centre does not depend on q for revolute
+    joints, so one configuration gives the bound for all.
     """
     model = kinematics.model
     tree = model.tree
-    q = torch.as_tensor(model.ready[None], dtype=torch.float64)
-    chain = kinematics.chain
-    frames = type(chain)(tree, 'cpu', torch.float64).frames(q)
-    origins = frames.joint_origin[:, :, 0].numpy().T  # (n, 3)
-    centres = kinematics(q.to(kinematics.dtype), jacobian=False).sphere_centers[0]
-    centres = centres.double().numpy()
+    if any(joint.kind != 'revolute' for joint in tree.joints):
+        raise ValueError('the swept collision margin assumes revolute joints')
+    exact = model.kinematics(dtype=torch.float64)
+    result = exact(torch.as_tensor(model.ready[None]), jacobian=False)
+    origins = result.frames.joint_origin[:, :, 0].numpy().T  # (n, 3)
+    centres = result.sphere_centers[0].numpy()
     n, count = model.dof, len(centres)
     moves = np.zeros((n, count), bool)
     levers = np.zeros((n, count))
