@@ -40,6 +40,9 @@ class SelfCollisionModel(ABC):
         KinematicsResult.sphere_centers gives them.
         """
 
+    def warm_up(self) -> None:
+        """Do now what the first call would do once (compile a kernel); nothing by default."""
+
     def cost(self, q: torch.Tensor, sphere_centers: torch.Tensor | None = None) -> torch.Tensor:
         """Return the cost max(0, d + margin) (...) m of q (..., n) rad (sphere_centers: above)."""
         return self.penetration(q, sphere_centers).add_(self.margin).clamp_(min=0.0)

@@ -71,7 +71,7 @@ class Planner:
     def _warm_up_kernels(self) -> None:
         """Compile the collision kernels now, not in the first plans (no-op when eager)."""
         self_term = self.controller.costs.self_collision
-        if self_term is not None and hasattr(self_term.model, 'warm_up'):
+        if self_term is not None:
             self_term.model.warm_up()
         self.scene.warm_up()
 

@@ -137,6 +137,7 @@ class Kinematics:
         self._map_t = [self.tensor(m.T) for m in maps]
         # Joints on the root frame: their parent pose is the identity, so the map is constant.
         self._root_value = [self.tensor(POSE12_IDENTITY @ m)[:, None] for m in maps]
+        self._identity = self.tensor(POSE12_IDENTITY)[:, None]
 
     def tensor(self, array) -> torch.Tensor:
         return torch.as_tensor(np.asarray(array), dtype=self.dtype, device=self.device)
@@ -150,7 +151,7 @@ class Kinematics:
         batch = q.shape[0]
         q_rows = q.t().contiguous()
         cos, sin = torch.cos(q_rows), torch.sin(q_rows)
-        poses = [self.tensor(POSE12_IDENTITY)[:, None].expand(12, batch)]
+        poses = [self._identity.expand(12, batch)]
         axis = torch.empty(3, self.dof, batch, dtype=self.dtype, device=self.device)
         origin = torch.empty_like(axis)
         for i in range(self.dof):
