@@ -10,8 +10,9 @@ The full stack is the planner as config/planner.yaml sets it: its
 self-collision model, the binary scene cost on the distance grid of the
 default scene (config/scene.yaml), every weight; with the time of each part
 of an iteration (sampling, rollout with kinematics, each cost term, the
-checked collision steps, and the rest: the update and the plan) at each torch
-thread count.
+checked collision steps) at each torch thread count. The rest is the step
+minus those parts timed alone: the update, the plan, and what the parts
+cost more when they run together.
 """
 
 import dataclasses
