@@ -102,21 +102,19 @@ class SceneCollisionCost:
         self._nearest_kernel = CompiledKernel(nearest_voxel_distance, compile_kernel, logger)
 
     def warm_up(self) -> None:
-        """Compile the nearest lookup now (two batch sizes), if compiling; keeps the grid."""
+        """Compile the nearest lookup now (two batch sizes), if compiling."""
         if not self._nearest_kernel.compiled:
             return
-        grid, interpolation = self.grid, self.interpolation
-        self.interpolation = 'nearest'
-        self.set_grid(DistanceGrid(np.full((4, 4, 4), FAR, np.float32), np.zeros(3), 0.1, 0))
+        # Inputs like set_grid's: three distinct columns (compiled code guards on aliasing)
+        # and a grid size unlike the batches (equal sizes would be assumed equal ever after).
+        origin, last, stride = (torch.zeros(1, 3, 1, dtype=self.dtype, device=self.device)
+                                for _ in range(3))
+        distances = torch.full((216,), FAR, dtype=self.dtype, device=self.device)
         with torch.inference_mode():  # as the MPPI step runs: another grad mode would recompile
             for batch in (64, 96):  # centres laid out as the kinematics gives them
-                self.distance(torch.zeros(len(self._radius), 3, batch, dtype=self.dtype,
-                                          device=self.device).permute(2, 0, 1))
-        self.interpolation = interpolation
-        if grid is not None:
-            self.set_grid(grid)
-        else:
-            self.grid = None
+                rows = torch.zeros(len(self._radius), 3, batch, dtype=self.dtype,
+                                   device=self.device)
+                self._nearest_kernel(rows, origin, 0.1, last, stride, distances)
 
     def set_grid(self, grid: DistanceGrid) -> None:
         """Use a new distance grid (e.g. after a new scene cloud)."""
