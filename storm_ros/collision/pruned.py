@@ -66,7 +66,8 @@ def select_pairs(robot: RobotModel, q: np.ndarray, labels: np.ndarray,
     """
     first, second, _ = robot.spheres.self_collision_sphere_pairs()
     kinematics = robot.kinematics()
-    radius_sum = (kinematics.sphere_radius[first] + kinematics.sphere_radius[second])[:, None]
+    pairs = (torch.as_tensor(first), torch.as_tensor(second),
+             radius_sums(kinematics.sphere_radius, first, second))
     used = np.zeros(len(first), bool)
     with torch.inference_mode():
         for start in tqdm(range(0, len(q), batch), desc='pairs', unit='batch',
@@ -75,8 +76,7 @@ def select_pairs(robot: RobotModel, q: np.ndarray, labels: np.ndarray,
             rows = kinematics(torch.as_tensor(q[start:start + batch][near]),
                               jacobian=False).sphere_centers.permute(1, 2, 0)
             if rows.shape[-1]:
-                distance = (rows[first] - rows[second]).square().sum(1).sqrt()
-                used[(radius_sum - distance).argmax(0).numpy()] = True
+                used[pair_penetrations(rows, *pairs).argmax(0).numpy()] = True
     return np.stack([first[used], second[used]], axis=1)
 
 
@@ -109,20 +109,33 @@ def load_pairs(robot: RobotModel, path: str | Path | None = None) -> np.ndarray:
     return pairs
 
 
+def radius_sums(radius: torch.Tensor, first, second) -> torch.Tensor:
+    """Return r_a + r_b (P, 1) m of the pairs (first (P,), second (P,)) of radii (S,) m."""
+    return (radius[first] + radius[second])[:, None]
+
+
+def pair_penetrations(rows: torch.Tensor, first: torch.Tensor, second: torch.Tensor,
+                      radius_sum: torch.Tensor) -> torch.Tensor:
+    """
+    Return r_a + r_b - |c_a - c_b| (P, B) m of each pair.
+
+    rows: sphere centres (S, 3, B) m; first, second: the sphere indices (P,)
+    of the pairs; radius_sum (P, 1) m (``radius_sums``).
+    """
+    delta = (rows.index_select(0, first) - rows.index_select(0, second)).square()
+    return radius_sum - (delta[:, 0] + delta[:, 1] + delta[:, 2]).sqrt()
+
+
 def largest_pair_penetration(rows: torch.Tensor, first: torch.Tensor, second: torch.Tensor,
                              radius_sum: torch.Tensor) -> torch.Tensor:
     """
-    Return max over pairs of r_a + r_b - |c_a - c_b| (B,) m.
+    Return the largest of ``pair_penetrations`` (B,) m.
 
-    rows: sphere centres (S, 3, B) m; first, second: the sphere indices (P,)
-    of the pairs; radius_sum (P, 1) m. Written without in-place operations:
-    torch.compile fuses these into one loop (6,000 configurations: 0.8 ms,
-    against 3.8 ms for the in-place form), while eagerly in-place would be
-    only 15 % faster.
+    Written without in-place operations: torch.compile fuses these into one
+    loop (6,000 configurations: 0.8 ms, against 3.8 ms for the in-place
+    form), while eagerly in-place would be only 15 % faster.
     """
-    delta = (rows.index_select(0, first) - rows.index_select(0, second)).square()
-    distance = (delta[:, 0] + delta[:, 1] + delta[:, 2]).sqrt()
-    return (radius_sum - distance).amax(0)
+    return pair_penetrations(rows, first, second, radius_sum).amax(0)
 
 
 class PrunedSelfCollision(SelfCollisionModel):
@@ -140,8 +153,7 @@ class PrunedSelfCollision(SelfCollisionModel):
         device = self.kinematics.device
         self._first = torch.as_tensor(pairs[:, 0], device=device)
         self._second = torch.as_tensor(pairs[:, 1], device=device)
-        radius = self.kinematics.sphere_radius
-        self._radius_sum = (radius[self._first] + radius[self._second])[:, None]
+        self._radius_sum = radius_sums(self.kinematics.sphere_radius, self._first, self._second)
         self._kernel = CompiledKernel(largest_pair_penetration, compile_kernel, logger)
 
     @classmethod
@@ -194,7 +206,6 @@ class PrunedSelfCollision(SelfCollisionModel):
 
 def main(argv=None) -> None:
     """Select the pairs from the jointNERF training mixture, check them, write the file."""
-    from storm_ros.collision.analytic import AnalyticSelfCollision
     from storm_ros.collision.dataset import make_dataset
     from storm_ros.collision.metrics import accuracy, HELD_OUT_SEED
     from storm_ros.collision.train import TrainConfig
@@ -219,7 +230,7 @@ def main(argv=None) -> None:
     band = held_labels > -PRUNE_BAND
     report = {'seed': args.seed, 'configurations': len(q), 'seconds': round(seconds, 1),
               'pairs_kept': len(pairs),
-              'pairs_checked': AnalyticSelfCollision(robot).distance.pair_count,
+              'pairs_checked': len(robot.spheres.self_collision_sphere_pairs()[0]),
               'held_out': accuracy(predicted, held_labels),
               'held_out_max_error_in_band_m': float(
                   np.abs(predicted - held_labels)[band].max())}
