@@ -49,9 +49,9 @@ class CostStack:
     def needs_spheres(self, settings: MPPISettings) -> bool:
         """Whether the rollout's kinematics should hold the sphere centres of every step."""
         active = self.self_collision is not None or self.scene_collision is not None
-        every_step = len(CollisionSteps.checked(
-            settings.horizon, settings.collision_first_steps,
-            settings.collision_step_stride)) == settings.horizon
+        checked, _ = self.collision_steps.layout(settings.horizon, settings.collision_first_steps,
+                                                 settings.collision_step_stride)
+        every_step = len(checked) == settings.horizon
         return active and every_step and settings.collision_weight > 0
 
     def __call__(self, rollout: Rollout, settings: MPPISettings):
