@@ -57,7 +57,7 @@ class CompiledKernel:
 
     torch.compile fuses a chain of elementwise operations into one loop, which
     on a CPU removes the memory traffic between them (measured: the pruned
-    self-collision pairs of 6,000 configurations 1.3 ms against 5.2 ms). Its
+    self-collision pairs of 6,000 configurations 0.8 ms against 4.9 ms). Its
     first call compiles (seconds; the kernels are cached on disk for later
     processes). Where compiling fails (no C++ compiler, an unsupported
     operation) the kernel says so once on ``logger`` and runs eagerly from then on.
