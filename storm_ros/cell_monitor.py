@@ -4,11 +4,14 @@ Watch the running cell from outside: send goals, measure errors and clearance.
 An rclpy node in its own context (spun on a background thread) that listens to
 /clock, /storm/ee_pose, /storm/command and /diagnostics and publishes
 /goal_pose. Used by scripts/demo, the closed-loop cell tests and the loop
-benchmark. Clearance is the smallest signed distance between the robot's
-collision spheres (all links but the fixed base) and the scene's obstacles,
-evaluated at every commanded state.
+benchmark, so it keeps its own load small (it shares the cores with the cell
+it measures): rclpy's EventsExecutor, commands read from their CDR bytes, and
+clearance computed when asked for. Clearance is the smallest signed distance
+between the robot's collision spheres (all links but the fixed base) and the
+scene's obstacles, evaluated at every commanded state.
 """
 
+import atexit
 import threading
 import time
 
@@ -18,13 +21,16 @@ import numpy as np
 from rcl_interfaces.msg import SetParametersResult
 from rcl_interfaces.srv import SetParameters
 import rclpy
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 from storm_ros.collision.clearance import Clearance
 from storm_ros.nodes.diagnostics import SILENT_KEY
-from storm_ros.nodes.messages import arrays_to_pose, pose_to_arrays, stamp_to_seconds
+from storm_ros.nodes.launch import SPIN_TIMEOUT
+from storm_ros.nodes.messages import (
+    arrays_to_pose, pose_to_arrays, stamp_to_seconds, trajectory_to_command)
 from storm_ros.nodes.qos import RELIABLE
 from storm_ros.robot.model import RobotModel
 from storm_ros.robot.transforms import quaternion_error_percent
@@ -42,7 +48,6 @@ class CellMonitor:
         self._lock = threading.Lock()
         self._time = 0.0
         self._ee = None
-        self._clearance: list[tuple[float, float]] = []
         self._commands: list[tuple[float, np.ndarray]] = []
         self.diagnostics: dict[str, dict[str, str]] = {}
         self._loss_reports: list[tuple[float, str, str]] = []
@@ -52,18 +57,21 @@ class CellMonitor:
         self.node.create_subscription(Clock, '/clock', self._on_clock, 10)
         self.node.create_subscription(PoseStamped, '/storm/ee_pose', self._on_ee, RELIABLE)
         self.node.create_subscription(JointTrajectory, '/storm/command', self._on_command,
-                                      RELIABLE)
+                                      RELIABLE, raw=True)
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics,
                                       RELIABLE)
         self.goal_publisher = self.node.create_publisher(PoseStamped, '/goal_pose', RELIABLE)
-        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor = EventsExecutor(context=self.context)
         self.executor.add_node(self.node)
+        self._closed = threading.Event()
         self._spinner = threading.Thread(target=self._spin, daemon=True)
         self._spinner.start()
+        atexit.register(self.close)  # a C++ executor still spinning at exit aborts Python
 
     def _spin(self) -> None:
         try:
-            self.executor.spin()
+            while not self._closed.is_set() and self.context.ok():
+                self.executor.spin_once(timeout_sec=SPIN_TIMEOUT)
         except (ExternalShutdownException, rclpy.executors.ShutdownException):
             pass
 
@@ -76,14 +84,13 @@ class CellMonitor:
         with self._lock:
             self._ee = (stamp_to_seconds(msg.header.stamp), position, quaternion)
 
-    def _on_command(self, msg: JointTrajectory) -> None:
-        index = {name: i for i, name in enumerate(msg.joint_names)}
-        q = np.array([msg.points[0].positions[index[name]] for name in self.robot.joint_names])
-        clearance = float(self._clearance_model.obstacles(q[None])[0])
-        stamp = stamp_to_seconds(msg.header.stamp)
+    def _on_command(self, data: bytes) -> None:
+        try:
+            command = trajectory_to_command(data, self.robot.joint_names)
+        except ValueError:
+            return  # the controller refuses it too; tests inject such commands
         with self._lock:
-            self._clearance.append((stamp, clearance))
-            self._commands.append((stamp, q))
+            self._commands.append((command.stamp, command.position[0].copy()))
 
     def _on_diagnostics(self, msg: DiagnosticArray) -> None:
         now = time.monotonic()
@@ -190,8 +197,10 @@ class CellMonitor:
     def min_clearance_since(self, start: float) -> float:
         """Return the smallest sphere-obstacle clearance (m) of commands stamped >= start."""
         with self._lock:
-            values = [c for t, c in self._clearance if t >= start]
-        return min(values) if values else float('inf')
+            q = [q for t, q in self._commands if t >= start]
+        if not q:
+            return float('inf')
+        return float(self._clearance_model.obstacles(np.array(q)).min())
 
     def status_values(self, name_suffix: str) -> dict[str, str]:
         """Return the latest values of the diagnostic status whose name ends so ({} if none)."""
@@ -251,7 +260,12 @@ class CellMonitor:
         return self.node.count_subscribers(topic)
 
     def close(self) -> None:
+        """Stop spinning, then destroy the node and the context (again: nothing)."""
+        if self._closed.is_set():
+            return
+        self._closed.set()
+        self._spinner.join(timeout=2 * SPIN_TIMEOUT + 1.0)
+        atexit.unregister(self.close)
         self.executor.shutdown()
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
-        self._spinner.join(timeout=2.0)

@@ -8,6 +8,7 @@ import mujoco
 import numpy as np
 import pytest
 from storm_ros.data import data_path
+from storm_ros.robot.kinematics import LinkPose
 from storm_ros.robot.model import RobotModel
 from storm_ros.robot.transforms import matrix_to_quat_xyzw, quat_xyzw_to_matrix
 from storm_ros.robot.urdf_tree import URDFError
@@ -57,6 +58,21 @@ def test_every_link_matches_pytorch_kinematics(robot):
         matrix = theirs[link].get_matrix()
         assert torch.allclose(position[:, j].double(), matrix[:, :3, 3], atol=1e-5), link
         assert torch.allclose(rotation[:, j].double(), matrix[:, :3, :3], atol=1e-5), link
+
+
+def test_one_link_pose_in_numpy_matches_mujoco(robot, mujoco_model):
+    data = mujoco.MjData(mujoco_model)
+    for link in ('panda_link3', robot.ee_link):
+        pose = LinkPose(robot.tree, link)
+        body = mujoco.mj_name2id(mujoco_model, mujoco.mjtObj.mjOBJ_BODY, link)
+        for q in random_configurations(robot, 50, seed=2):
+            data.qpos[:] = q
+            mujoco.mj_kinematics(mujoco_model, data)
+            rotation, position = pose(q)
+            np.testing.assert_allclose(position, data.xpos[body], atol=1e-9)
+            np.testing.assert_allclose(rotation, data.xmat[body].reshape(3, 3), atol=1e-9)
+    position, quaternion = robot.ee_pose(q)
+    np.testing.assert_allclose(quat_xyzw_to_matrix(quaternion), rotation, atol=1e-9)
 
 
 @pytest.mark.parametrize('case', ['frames_at_zero', 'frames_at_ready'])

@@ -1,24 +1,60 @@
-"""Message conversions that nodes use on their hot paths."""
+"""Message conversions that nodes use on their hot paths, against rclpy's own CDR."""
 
 import numpy as np
 import pytest
-from rclpy.serialization import serialize_message
+from rclpy.serialization import deserialize_message, serialize_message
+from sensor_msgs.msg import JointState
+from storm_ros.control.reference import JointCommand
+from storm_ros.nodes.cdr import decode_trajectory, JointStateDecoder, JointStateEncoder
 from storm_ros.nodes.messages import (
-    command_to_trajectory, header_stamp, make_joint_state, seconds_to_duration, seconds_to_stamp,
-    trajectory_to_command)
+    command_to_cdr, joint_state_arrays, make_joint_state, seconds_to_duration, seconds_to_stamp,
+    stamp_to_seconds, trajectory_to_command)
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 
-@pytest.mark.parametrize('seconds', [0.0, 1.234, 86400.999])
-def test_header_stamp_reads_the_serialized_stamp(seconds):
-    msg = make_joint_state(['a', 'b'], seconds_to_stamp(seconds), np.zeros(2), np.ones(2))
-    assert header_stamp(serialize_message(msg)) == pytest.approx(seconds, abs=1e-9)
+@pytest.mark.parametrize('names, frame_id', [(['a', 'bc'], ''), (['abc'], 'f'),
+                                             ([f'panda_joint{i}' for i in range(7)], 'xyz')])
+def test_joint_states_read_and_written_as_rclpy_does(names, frame_id):
+    rng = np.random.default_rng(len(names))
+    n = len(names)
+    q, qd, effort = rng.normal(size=(3, n))
+    msg = make_joint_state(names, seconds_to_stamp(12.345678901), q, None, effort)
+    msg.header.frame_id = frame_id
+    fields = JointStateDecoder()(serialize_message(msg))
+    assert fields.header_stamp == (12, 345678901) and fields.frame_id == frame_id
+    assert fields.name == names and fields.velocity.size == 0
+    np.testing.assert_array_equal(fields.position, q)
+    np.testing.assert_array_equal(fields.effort, effort)
+    back = deserialize_message(JointStateEncoder(names, frame_id)(fields.header_stamp, q, qd),
+                               JointState)
+    assert (back.header.stamp.sec, back.header.stamp.nanosec) == (12, 345678901)
+    assert back.name == names and back.header.frame_id == frame_id and len(back.effort) == 0
+    np.testing.assert_array_equal(back.velocity, qd)
 
 
-@pytest.mark.parametrize('data', [b'', b'\x00\x01\x00\x00\x01', b'\x07\x07' + bytes(10)])
-def test_header_stamp_refuses_what_is_not_cdr_with_a_header(data):
+def test_one_decoder_follows_a_stream_whose_names_change():
+    decode = JointStateDecoder()
+    for names in (['a', 'b'], ['a', 'b'], ['b', 'a'], ['a', 'b', 'c']):
+        data = JointStateEncoder(names, 'f')(1.0, np.arange(len(names)))
+        fields = decode(data)
+        assert fields.name == names and fields.position.tolist() == list(range(len(names)))
+
+
+def test_decoded_joint_states_feed_the_same_checks_as_messages():
+    names = ['a', 'b']
+    msg = make_joint_state(['b', 'a'], seconds_to_stamp(1.0), [2.0, float('nan')], [0.0, 0.0])
+    for given in (msg, JointStateDecoder()(serialize_message(msg))):
+        with pytest.raises(ValueError, match='non-finite position'):
+            joint_state_arrays(given, names)
+
+
+@pytest.mark.parametrize('data', [b'', b'\x00\x01\x00\x00\x01', b'\x07\x07' + bytes(10),
+                                  b'\x00\x01\x00\x00' + bytes(8) + b'\xff\xff\xff\x7f'])
+def test_bytes_that_are_not_such_cdr_are_refused(data):
     with pytest.raises(ValueError, match='CDR'):
-        header_stamp(data)
+        JointStateDecoder()(data)
+    with pytest.raises(ValueError, match='CDR'):
+        trajectory_to_command(data, ['a'])
 
 
 def trajectory_message(names):
@@ -38,12 +74,42 @@ def test_trajectory_round_trip_in_names_order():
     msg = trajectory_message(names)
     msg.joint_names = ['c', 'a', 'b']
     msg.points[1].positions = [3.0, 1.0, 2.0]
-    command = trajectory_to_command(msg, names)
+    command = trajectory_to_command(serialize_message(msg), names)
     np.testing.assert_allclose(command.times, [2.05, 2.07, 2.09])
     np.testing.assert_allclose(command.position[1], [1.0, 2.0, 3.0])
-    back = trajectory_to_command(command_to_trajectory(command, names), names)
+    back = trajectory_to_command(command_to_cdr(command, names), names)
     for field in ('times', 'position', 'velocity', 'acceleration'):
         np.testing.assert_allclose(getattr(back, field), getattr(command, field), atol=1e-9)
+
+
+@pytest.mark.parametrize('points', [1, 2, 30])
+@pytest.mark.parametrize('frame_id', ['', 'panda_link0'])
+def test_trajectories_written_as_rclpy_reads_them(points, frame_id):
+    rng = np.random.default_rng(points)
+    names = [f'panda_joint{i}' for i in range(1, 8)]
+    q, qd, qdd = rng.normal(size=(3, points, 7))
+    command = JointCommand(-1.5, q, qd, qdd, times=-1.5 + 0.01 + 0.02 * np.arange(points))
+    msg = deserialize_message(command_to_cdr(command, names, frame_id), JointTrajectory)
+    assert msg.header.frame_id == frame_id and msg.joint_names == names
+    assert stamp_to_seconds(msg.header.stamp) == pytest.approx(-1.5)
+    assert len(msg.points) == points
+    for k, point in enumerate(msg.points):
+        np.testing.assert_array_equal(point.positions, q[k])
+        np.testing.assert_array_equal(point.accelerations, qdd[k])
+        assert len(point.effort) == 0
+        assert stamp_to_seconds(point.time_from_start) == pytest.approx(0.01 + 0.02 * k)
+
+
+def test_points_with_empty_or_extra_fields_are_read_point_by_point():
+    names = ['a', 'b']
+    msg = trajectory_message(names)
+    msg.points[0].velocities = []
+    msg.points[2].accelerations = []
+    msg.points[1].effort = [5.0, 6.0]
+    fields = decode_trajectory(serialize_message(msg))
+    np.testing.assert_array_equal(fields.velocities, [[0, 0], [1, 1], [2, 2]])
+    np.testing.assert_array_equal(fields.positions[:, 0], [0.0, 0.1, 0.2])
+    np.testing.assert_allclose(fields.time_from_start, [0.05, 0.07, 0.09])
 
 
 def _decreasing(msg):
@@ -74,4 +140,4 @@ def test_bad_trajectories_are_refused_with_the_reason(spoil, reason):
     msg = trajectory_message(['a', 'b', 'c'])
     spoil(msg)
     with pytest.raises(ValueError, match=reason):
-        trajectory_to_command(msg, ['a', 'b', 'c'])
+        trajectory_to_command(serialize_message(msg), ['a', 'b', 'c'])

@@ -10,6 +10,7 @@ BENCHMARKS = {
     'sim': 'real-time factor of MuJoCo + Eq 8 torque law + 1 kHz JointState, camera on/off',
     'perception': 'point-cloud filter per 848x480 frame, by stage; joint-state filter update',
     'scene': 'scene distance grid: build time and sphere queries, nearest vs trilinear',
+    'messages': "the nodes' CDR codec for JointState and JointTrajectory vs rclpy",
     'loop': 'the whole cell in realtime: planner rate, command latency, particles at 100 Hz',
     'recorder': 'bag_recorder during the realtime demo: messages received, written, lost',
     'starvation': 'the realtime cell while a busy process takes one core for 10 s mid-motion',

@@ -148,8 +148,8 @@ class TorqueController:
         tau = (mass_matrix @ qdd_d + bias + self._kp * (q_d - position)
                + self._kd * (qd_d - velocity))
         step = self.limits.effort_rate * self.timestep
-        tau = np.clip(np.clip(tau, self.torque - step, self.torque + step),
-                      -self.limits.effort, self.limits.effort)
+        tau = tau.clip(self.torque - step, self.torque + step).clip(-self.limits.effort,
+                                                                    self.limits.effort)
         self.torque = tau
         return tau
 

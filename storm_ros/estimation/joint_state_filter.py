@@ -69,7 +69,7 @@ def _vector(values, size: int, what: str) -> np.ndarray:
     array = np.asarray(values, dtype=float)
     if array.shape != (size,):
         raise ValueError(f'{what} needs shape ({size},), got {array.shape}')
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         raise ValueError(f'{what} has NaN or infinite values')
     return array
 
@@ -130,7 +130,7 @@ class PredictiveEmaFilter:
         else:
             predicted_position = self._position + dt * (self._velocity + 0.5 * dt * acceleration)
             predicted_velocity = self._velocity + dt * acceleration
-        innovation = float(np.max(np.abs(position - predicted_position)))
+        innovation = float(np.abs(position - predicted_position).max())
         predicted = acceleration is not None
         if innovation > self.settings.reset_threshold:
             return self._accept(stamp, position, velocity, innovation, predicted, reset=True)

@@ -21,11 +21,11 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from storm_ros.estimation.joint_state_filter import (
     JointStateFilterSettings, PredictiveEmaFilter, StampError)
+from storm_ros.nodes.cdr import JointStateDecoder, JointStateEncoder
 from storm_ros.nodes.clock_reset import on_clock_reset
 from storm_ros.nodes.diagnostics import FaultReporter
 from storm_ros.nodes.launch import run_node
-from storm_ros.nodes.messages import (
-    joint_state_arrays, make_joint_state, stamp_to_seconds, trajectory_to_command)
+from storm_ros.nodes.messages import joint_state_arrays, trajectory_to_command
 from storm_ros.nodes.parameters import SettingsParameters
 from storm_ros.nodes.qos import RELIABLE, SENSOR
 from storm_ros.robot.model import RobotModel
@@ -43,26 +43,35 @@ class JointStateFilterNode(Node):
                                              on_change=self._on_settings)
         self.filter = PredictiveEmaFilter(self.parameters.current, len(self.names))
         self.reporter = FaultReporter(self)
+        self._decode_state = JointStateDecoder()
+        self._encode_state = JointStateEncoder(self.names)
         self._forget()
         self._clock_reset = on_clock_reset(self, lambda *_: self._forget())
         self.publisher = self.create_publisher(JointState, '/storm/joint_states_filtered', SENSOR)
-        self.create_subscription(JointState, '/joint_states', self._on_joint_state, SENSOR)
-        self.create_subscription(JointTrajectory, '/storm/command', self._on_command, RELIABLE)
+        self.create_subscription(JointState, '/joint_states', self._on_joint_state, SENSOR,
+                                 raw=True)
+        self.create_subscription(JointTrajectory, '/storm/command', self._on_command, RELIABLE,
+                                 raw=True)
 
     def _forget(self) -> None:
         self.filter.clear()
-        self._last_output = None
+        self._last_output = None  # (header stamp, CDR bytes) of the last published state
         self._command = None
         self._publish_due = Periodic()
 
     def _on_settings(self, settings: JointStateFilterSettings) -> None:
         self.filter.settings = settings
 
-    def _on_joint_state(self, msg: JointState) -> None:
+    def _on_joint_state(self, data: bytes) -> None:
         self.reporter.count('received')
         self.reporter.heard('/joint_states')
-        if self._last_output is not None and msg.header.stamp == self._last_output.header.stamp:
-            self.publisher.publish(self._last_output)
+        try:
+            msg = self._decode_state(data)
+        except ValueError as exc:
+            self.reporter.fault('joint state bytes', str(exc))
+            return
+        if self._last_output is not None and msg.header_stamp == self._last_output[0]:
+            self.publisher.publish(self._last_output[1])
             self.reporter.count('repeated')
             return
         try:
@@ -73,7 +82,7 @@ class JointStateFilterNode(Node):
             names_ok = sorted(msg.name) == sorted(self.names)
             self.reporter.fault('joint values' if names_ok else 'joint names', str(exc))
             return
-        stamp = stamp_to_seconds(msg.header.stamp)
+        stamp = msg.stamp
         if self._command is not None and self.filter.stamp is not None:
             self.filter.set_command(self._command.stamp,
                                     self._command.desired(self.filter.stamp)[2])
@@ -90,15 +99,15 @@ class JointStateFilterNode(Node):
         period = self.filter.settings.publish_period
         if period > 0 and not self._publish_due.due(stamp, period):
             return
-        self._last_output = make_joint_state(self.names, msg.header.stamp, state.position,
-                                             state.velocity, effort)
-        self.publisher.publish(self._last_output)
+        self._last_output = (msg.header_stamp, self._encode_state(
+            msg.header_stamp, state.position, state.velocity, () if effort is None else effort))
+        self.publisher.publish(self._last_output[1])
         self.reporter.count('published')
 
-    def _on_command(self, msg: JointTrajectory) -> None:
+    def _on_command(self, data: bytes) -> None:
         self.reporter.heard('/storm/command')
         try:
-            self._command = trajectory_to_command(msg, self.names)
+            self._command = trajectory_to_command(data, self.names)
         except ValueError as exc:
             self.reporter.fault('command', str(exc))
 

@@ -10,7 +10,8 @@ from geometry_msgs.msg import Pose
 import numpy as np
 from sensor_msgs.msg import JointState, PointCloud2, PointField
 from storm_ros.control.reference import JointCommand
-from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+from storm_ros.nodes.cdr import (
+    decode_trajectory, encode_trajectory, JointStateFields, sec_nanosec)
 
 _FLOAT32 = PointField.FLOAT32
 
@@ -19,98 +20,64 @@ def stamp_to_seconds(stamp: Time) -> float:
     return stamp.sec + stamp.nanosec * 1e-9
 
 
-def _sec_nanosec(seconds: float) -> dict:
-    nanoseconds = int(round(seconds * 1e9))
-    return {'sec': nanoseconds // 1_000_000_000, 'nanosec': nanoseconds % 1_000_000_000}
-
-
 def seconds_to_stamp(seconds: float) -> Time:
-    return Time(**_sec_nanosec(seconds))
+    sec, nanosec = sec_nanosec(seconds)
+    return Time(sec=sec, nanosec=nanosec)
 
 
 def seconds_to_duration(seconds: float) -> Duration:
-    return Duration(**_sec_nanosec(seconds))
+    sec, nanosec = sec_nanosec(seconds)
+    return Duration(sec=sec, nanosec=nanosec)
 
 
-def trajectory_to_command(msg: JointTrajectory, names: list[str]) -> JointCommand:
+def trajectory_to_command(data: bytes, names: list[str]) -> JointCommand:
     """
-    Return a JointTrajectory as a JointCommand with joints in ``names`` order.
+    Return CDR bytes of a JointTrajectory as a JointCommand with joints in ``names`` order.
 
     Point i is due at header.stamp + its time_from_start; empty velocities or
-    accelerations read as zeros. Raises ValueError (one line) for missing,
-    unknown or repeated joints, no points, wrong lengths, non-finite values or
-    times that do not increase.
+    accelerations read as zeros. Raises ValueError (one line) for bytes that
+    are not such a message, missing, unknown or repeated joints, no points,
+    wrong lengths, non-finite values or times that do not increase.
     """
+    msg = decode_trajectory(data)
     index = {name: i for i, name in enumerate(msg.joint_names)}
     unknown = sorted(set(index) - set(names))
     missing = [name for name in names if name not in index]
     if unknown or missing or len(index) != len(msg.joint_names):
         raise ValueError(f'joint names: missing {missing}, unknown {unknown}, '
                          f'{len(msg.joint_names) - len(index)} repeated')
-    if not msg.points:
+    if not msg.time_from_start.size:
         raise ValueError('no trajectory points')
     order = [index[name] for name in names]
-    arrays = []
-    for field in ('positions', 'velocities', 'accelerations'):
-        rows = []
-        for i, point in enumerate(msg.points):
-            values = np.asarray(getattr(point, field), float)
-            if values.size == 0 and field != 'positions':
-                values = np.zeros(len(names))
-            elif values.shape != (len(names),):
-                raise ValueError(f'point {i} has {values.size} {field} for {len(names)} joints')
-            rows.append(values[order])
-        arrays.append(np.array(rows))
-    stamp = stamp_to_seconds(msg.header.stamp)
-    times = stamp + np.array([stamp_to_seconds(p.time_from_start) for p in msg.points])
-    return JointCommand(stamp, *arrays, times=times)
+    return JointCommand(msg.stamp, msg.positions[:, order], msg.velocities[:, order],
+                        msg.accelerations[:, order], times=msg.stamp + msg.time_from_start)
 
 
-def command_to_trajectory(command: JointCommand, names: list[str],
-                          frame_id: str = '') -> JointTrajectory:
-    """Return a JointCommand (joints in ``names`` order) as a JointTrajectory."""
-    msg = JointTrajectory(joint_names=list(names))
-    msg.header.stamp = seconds_to_stamp(command.stamp)
-    msg.header.frame_id = frame_id
-    msg.points = [
-        JointTrajectoryPoint(positions=q.tolist(), velocities=qd.tolist(),
-                             accelerations=qdd.tolist(),
-                             time_from_start=seconds_to_duration(t - command.stamp))
-        for t, q, qd, qdd in zip(command.times, command.position, command.velocity,
-                                 command.acceleration)]
-    return msg
+def command_to_cdr(command: JointCommand, names: list[str], frame_id: str = '') -> bytes:
+    """Return a JointCommand (joints in ``names`` order) as CDR bytes of a JointTrajectory."""
+    return encode_trajectory(command.stamp, names, command.times, command.position,
+                             command.velocity, command.acceleration, frame_id)
 
 
-def header_stamp(data: bytes) -> float:
-    """
-    Return the header stamp (s) of a serialized message that starts with std_msgs/Header.
-
-    Reads the CDR bytes directly (encapsulation, then int32 sec and uint32
-    nanosec), so a node can look at a high-rate stream's stamps without
-    deserialising every message. ValueError if the bytes are not such CDR.
-    """
-    if len(data) < 12 or data[0] != 0 or data[1] not in (0, 1):
-        raise ValueError('not a CDR-serialized message with a header')
-    order = 'little' if data[1] == 1 else 'big'
-    sec = int.from_bytes(data[4:8], order, signed=True)
-    return sec + int.from_bytes(data[8:12], order) * 1e-9
-
-
-def joint_state_arrays(msg: JointState, names: list[str]):
+def joint_state_arrays(msg: JointState | JointStateFields, names: list[str]):
     """
     (q, qd, effort) arrays (n,) in ``names`` order; qd/effort None when not sent.
+
+    ``msg``: a JointState, or one decoded from CDR bytes (cdr.JointStateDecoder).
 
     Raises ValueError for missing, unknown or repeated joints, length mismatches
     and non-finite values.
     """
-    index = {name: i for i, name in enumerate(msg.name)}
-    if len(index) != len(msg.name):
-        raise ValueError('repeated joint names')
-    unknown = sorted(set(index) - set(names))
-    missing = [name for name in names if name not in index]
-    if unknown or missing:
-        raise ValueError(f'joints missing {missing}, unknown {unknown}')
-    order = [index[name] for name in names]
+    order = None  # the names in order: no reordering (the 1 kHz case)
+    if list(msg.name) != names:
+        index = {name: i for i, name in enumerate(msg.name)}
+        if len(index) != len(msg.name):
+            raise ValueError('repeated joint names')
+        unknown = sorted(set(index) - set(names))
+        missing = [name for name in names if name not in index]
+        if unknown or missing:
+            raise ValueError(f'joints missing {missing}, unknown {unknown}')
+        order = [index[name] for name in names]
     arrays = []
     for field in ('position', 'velocity', 'effort'):
         values = np.asarray(getattr(msg, field), dtype=float)
@@ -119,8 +86,9 @@ def joint_state_arrays(msg: JointState, names: list[str]):
             continue
         if values.size != len(msg.name):
             raise ValueError(f'{field} has {values.size} values for {len(msg.name)} joints')
-        values = values[order]
-        if not np.all(np.isfinite(values)):
+        if order is not None:
+            values = values[order]
+        if not np.isfinite(values).all():
             raise ValueError(f'non-finite {field}')
         arrays.append(values)
     return tuple(arrays)

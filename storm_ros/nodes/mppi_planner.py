@@ -31,7 +31,6 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, PointStamped, PoseStamped
 import numpy as np
 from rclpy.node import Node
-from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import ColorRGBA
 from storm_ros.collision.scene_grid import DistanceGrid
@@ -42,18 +41,19 @@ from storm_ros.mpc.governor import ParticleGovernor
 from storm_ros.mpc.settings import (
     CollisionSettings, MPPISettings, PLANNER_FILE, PLANNER_NODE)
 from storm_ros.mpc.worker import PlannerWorker
+from storm_ros.nodes.cdr import JointStateDecoder
 from storm_ros.nodes.clock_reset import on_clock_reset
 from storm_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC, FaultReporter
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import (
-    arrays_to_pose, cloud_to_xyz, command_to_trajectory, header_stamp, joint_state_arrays,
+    arrays_to_pose, cloud_to_xyz, command_to_cdr, joint_state_arrays,
     pose_to_arrays, seconds_to_stamp, stamp_to_seconds)
 from storm_ros.nodes.parameters import SettingsParameters
 from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
+from storm_ros.robot.kinematics import LinkPose
 from storm_ros.robot.model import RobotModel
-from storm_ros.robot.transforms import matrix_to_quat_xyzw, quaternion_error_percent
+from storm_ros.robot.transforms import quaternion_error_percent
 from storm_ros.settings import load_settings, setting
-import torch
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -113,16 +113,15 @@ class MPPIPlannerNode(Node):
         self.robot = RobotModel.load()
         self.names = self.robot.joint_names
         self.reporter = FaultReporter(self)
+        self._decode_state = JointStateDecoder()
         self.options = SettingsParameters(self, PlannerNodeSettings.defaults(),
                                           on_change=self._on_mppi_settings)
         self.mppi = SettingsParameters(self, MPPISettings.defaults(),
                                        on_change=self._on_mppi_settings)
         self.collision = SettingsParameters(self, CollisionSettings.defaults(),
                                             on_change=self._on_collision_settings)
-        self._kinematics = self.robot.kinematics(dtype=torch.float64)
-        self._shoulder = self._kinematics.link_poses(
-            torch.zeros(1, self.robot.dof, dtype=torch.float64),
-            [self.options.current.shoulder_link])[1][0, 0].numpy()
+        self._shoulder = LinkPose(self.robot.tree, self.options.current.shoulder_link)(
+            np.zeros(self.robot.dof))[1]
 
         options = self.options.current
         self.ball_tracker = BallTracker(options.ball_measurement_noise,
@@ -232,12 +231,13 @@ class MPPIPlannerNode(Node):
         self._plan_from(data)
 
     def _plan_from(self, data: bytes) -> None:
-        """Plan from the first state of each control tick: only that one is deserialised."""
+        """Plan from the first state of each control tick."""
         try:
-            stamp = header_stamp(data)
+            msg = self._decode_state(data)
         except ValueError as exc:
             self.reporter.fault('joint state', str(exc))
             return
+        stamp = msg.stamp
         with self._lock:
             self._last_state_stamp = stamp
             tick = self._next_tick
@@ -248,12 +248,11 @@ class MPPIPlannerNode(Node):
                     # the command for it may have been lost, send it again.
                     self.command_publisher.publish(self._command(plan))
                 return
-        # Checked before deserialising: under load the worker is busy for most states.
         if self.worker.busy_with is not None:
             self._overrun(tick, data)
             return
         try:
-            q, qd, _ = joint_state_arrays(deserialize_message(data, JointState), self.names)
+            q, qd, _ = joint_state_arrays(msg, self.names)
             if qd is None:
                 raise ValueError('no velocities')
         except ValueError as exc:
@@ -366,7 +365,7 @@ class MPPIPlannerNode(Node):
             self._delays.add(latency)
         self.reporter.count('commands')
         stamp = seconds_to_stamp(plan.time)
-        pose = self._ee_pose(plan.q)
+        pose = self.robot.ee_pose(plan.q)
         msg = PoseStamped()
         msg.header.stamp, msg.header.frame_id = stamp, self.options.current.base_frame
         msg.pose = arrays_to_pose(*pose)
@@ -375,15 +374,10 @@ class MPPIPlannerNode(Node):
             self._last_markers = plan.time
             self.marker_publisher.publish(self._markers(plan, stamp))
 
-    def _command(self, plan) -> JointTrajectory:
-        return command_to_trajectory(plan.command(plan.state_stamp), self.names,
-                                     self.options.current.base_frame)
-
-    def _ee_pose(self, q):
-        result = self._kinematics(torch.as_tensor(np.asarray(q)[None]), jacobian=False,
-                                  spheres=False)
-        return (result.ee_position[0].numpy(),
-                matrix_to_quat_xyzw(result.ee_rotation[0].numpy()))
+    def _command(self, plan) -> bytes:
+        """Return the CDR bytes of the plan's JointTrajectory."""
+        return command_to_cdr(plan.command(plan.state_stamp), self.names,
+                              self.options.current.base_frame)
 
     def _markers(self, plan, stamp) -> MarkerArray:
         frame = self.options.current.base_frame
@@ -469,7 +463,7 @@ class MPPIPlannerNode(Node):
             values['ball_position_m'] = ' '.join(f'{v:.4f}' for v in tracker.position)
             values['ball_velocity_m_s'] = ' '.join(f'{v:.4f}' for v in tracker.velocity)
         if goal is not None and q is not None:
-            position, quaternion = self._ee_pose(q)
+            position, quaternion = self.robot.ee_pose(q)
             values['position_error_m'] = f'{np.linalg.norm(position - goal[0]):.5f}'
             values['quaternion_error_percent'] = (
                 f'{quaternion_error_percent(quaternion, goal[1]):.4f}')

@@ -23,6 +23,7 @@ from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from sensor_msgs.msg import JointState, PointCloud2
 from storm_ros.camera import load_camera_settings
+from storm_ros.nodes.cdr import JointStateDecoder
 from storm_ros.nodes.clock_reset import on_clock_reset
 from storm_ros.nodes.diagnostics import FaultReporter
 from storm_ros.nodes.launch import run_node
@@ -50,12 +51,13 @@ class PointCloudFilterNode(Node):
         self.perception = ScenePerception(model, self.parameters.current,
                                           self.camera.current.camera_to_base())
         self.reporter = FaultReporter(self)
+        self._decode_state = JointStateDecoder()
         self.scene_publisher = self.create_publisher(PointCloud2, '/storm/scene_points', LATCHED)
         self.robot_publisher = self.create_publisher(PointCloud2, '/storm/robot_points',
                                                      RELIABLE)
         self._last_cloud_stamp = None
         self.create_subscription(JointState, '/storm/joint_states_filtered',
-                                 self._on_joint_state, SENSOR)
+                                 self._on_joint_state, SENSOR, raw=True)
         self._camera_subscriptions = []
         self._subscribe_camera()
         self._clock_reset = on_clock_reset(self, lambda *_: self._forget_joint_states())
@@ -89,14 +91,15 @@ class PointCloudFilterNode(Node):
         if self.parameters.current.mode == 'static':
             self.get_logger().info('settings changed: capturing the static scene again')
 
-    def _on_joint_state(self, msg: JointState) -> None:
+    def _on_joint_state(self, data: bytes) -> None:
         self.reporter.heard('/storm/joint_states_filtered')
         try:
+            msg = self._decode_state(data)
             position = joint_state_arrays(msg, self.names)[0]
         except ValueError as exc:
             self.reporter.fault('joint state', str(exc))
             return
-        result = self.perception.add_joint_state(stamp_to_seconds(msg.header.stamp), position)
+        result = self.perception.add_joint_state(msg.stamp, position)
         if result is not None:
             self._publish(result)
 

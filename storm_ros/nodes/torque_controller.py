@@ -56,6 +56,7 @@ from std_srvs.srv import Trigger
 from storm_ros.camera import CameraSettings, load_camera_settings
 from storm_ros.control.controller import (
     ACCEPTED, BRAKING, ControllerSettings, HOLDING, STALE, TRACKING)
+from storm_ros.nodes.cdr import JointStateEncoder
 from storm_ros.nodes.diagnostics import FaultReporter, INPUT_TIMEOUT, LogThrottle
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import seconds_to_stamp, trajectory_to_command, xyz_to_cloud
@@ -128,7 +129,8 @@ class TorqueControllerNode(Node):
             self._controller_params.current, self._camera_params.current,
             self._depth_params.current, self.settings.control_period, self._on_transition)
         self._apply_latency(self.settings)
-        self._joint_state = JointState(name=self.robot.joint_names)
+        self._encode_state = JointStateEncoder(self.robot.joint_names)
+        self._joint_state = b''  # the CDR bytes of the last /joint_states
         self._clock_msg = Clock()
         self._state_pub = self.create_publisher(JointState, '/joint_states', SENSOR)
         self._clock_pub = self.create_publisher(Clock, '/clock', RELIABLE)
@@ -142,7 +144,8 @@ class TorqueControllerNode(Node):
             self._ball_truth_pub = self.create_publisher(PointStamped, '/ball/ground_truth',
                                                          RELIABLE)
             self._ball_due = Periodic()
-        self.create_subscription(JointTrajectory, '/storm/command', self._on_command, RELIABLE)
+        self.create_subscription(JointTrajectory, '/storm/command', self._on_command, RELIABLE,
+                                 raw=True)
         self._inputs = FaultReporter(self)
         self.create_service(Trigger, '~/reset', self._on_reset)
         self._meter = RateMeter()
@@ -223,10 +226,10 @@ class TorqueControllerNode(Node):
         else:
             self.get_logger().warning(text)
 
-    def _on_command(self, msg: JointTrajectory) -> None:
+    def _on_command(self, data: bytes) -> None:
         self._inputs.heard('/storm/command')
         try:
-            command = trajectory_to_command(msg, self.robot.joint_names)
+            command = trajectory_to_command(data, self.robot.joint_names)
         except ValueError as exc:
             self._queue(self.cell.reject, str(exc))
             return
@@ -351,14 +354,11 @@ class TorqueControllerNode(Node):
         """
         cell = self.cell
         if not resend:
-            stamp = seconds_to_stamp(cell.time)
             position, velocity = cell.simulator.measure()
-            msg = self._joint_state
-            msg.header.stamp = stamp
-            msg.position, msg.velocity = position.tolist(), velocity.tolist()
-            msg.effort = cell.simulator.torque.tolist()
+            self._joint_state = self._encode_state(cell.time, position, velocity,
+                                                   cell.simulator.torque)
             if cell.at_tick():
-                self._clock_msg.clock = stamp
+                self._clock_msg.clock = seconds_to_stamp(cell.time)
         self._state_pub.publish(self._joint_state)
         if resend or cell.at_tick():
             self._clock_pub.publish(self._clock_msg)

@@ -13,7 +13,9 @@ from pathlib import Path
 import numpy as np
 from storm_ros.data import data_path
 from storm_ros.robot.kinematics import (
-    FramePoses, geometric_jacobian, Kinematics, LinkPoses, PointsOnLinks, pose12_to_matrix)
+    FramePoses, geometric_jacobian, Kinematics, LinkPose, LinkPoses, PointsOnLinks,
+    pose12_to_matrix)
+from storm_ros.robot.transforms import matrix_to_quat_xyzw
 from storm_ros.robot.urdf_tree import KinematicTree, read_kinematic_tree
 import torch
 import yaml
@@ -38,7 +40,7 @@ class JointLimits:
     def within_position(self, q, tolerance: float = 0.0) -> np.ndarray:
         """Whether each configuration in q (..., n) is inside the position limits."""
         q = np.asarray(q)
-        return np.all((q >= self.lower - tolerance) & (q <= self.upper + tolerance), axis=-1)
+        return ((q >= self.lower - tolerance) & (q <= self.upper + tolerance)).all(axis=-1)
 
 
 @dataclass(frozen=True)
@@ -129,6 +131,7 @@ class RobotModel:
         self.base_link = base_link
         self.ee_link = ee_link
         self.named_configurations = named_configurations
+        self._ee_pose = None  # LinkPose of the end effector, built on first use
 
     @classmethod
     def load(cls, urdf: str | Path | None = None, robot_config: str | Path | None = None,
@@ -182,6 +185,13 @@ class RobotModel:
     def kinematics(self, device: str | torch.device = 'cpu',
                    dtype: torch.dtype = torch.float32) -> 'RobotKinematics':
         return RobotKinematics(self, device, dtype)
+
+    def ee_pose(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """Return the end-effector position (3,) m and quaternion (4,) x y z w at q (n,) rad."""
+        if self._ee_pose is None:
+            self._ee_pose = LinkPose(self.tree, self.ee_link)
+        rotation, position = self._ee_pose(np.asarray(q, float))
+        return position, matrix_to_quat_xyzw(rotation)
 
 
 @dataclass

@@ -27,7 +27,6 @@ from storm_ros.sim.model import PHYSICS_TIMESTEP
 from storm_ros.sim.scene import Scene
 from storm_ros.sim.simulator import (
     ContactCounts, parse_configuration, Simulator, SimulatorSettings)
-import torch
 
 PARAMETER_FILE = 'config/torque_controller.yaml'
 STEP_COUNTERS = ('obstacle_contact', 'self_contact', 'limit_violation')
@@ -70,7 +69,6 @@ class SimulatedCell:
         self._has_ball = scene.ball is not None
         self.latency = 0.0
         self.start_errors = deque(maxlen=START_ERRORS)
-        self._kinematics = robot.kinematics(dtype=torch.float64)
         self.reset()
 
     @classmethod
@@ -178,8 +176,9 @@ class SimulatedCell:
                                       sim.mass_matrix(), sim.bias())
         followed = self.controller.command
         if followed is not self._followed and followed is not None:
-            self.start_errors.append(self._ee_distance(followed.desired(self.time)[0],
-                                                       sim.arm_position))
+            self.start_errors.append(float(np.linalg.norm(
+                self.robot.ee_pose(followed.desired(self.time)[0])[0]
+                - self.robot.ee_pose(sim.arm_position)[0])))
         self._followed = followed
         sim.step(tau)
         self.contacts = sim.contacts()
@@ -188,15 +187,9 @@ class SimulatedCell:
         limits = self.robot.limits
         self.counters['limit_violation'] += not (
             limits.within_position(sim.arm_position)
-            and np.all(np.abs(sim.arm_velocity) <= limits.velocity))
+            and (np.abs(sim.arm_velocity) <= limits.velocity).all())
         if self._has_ball:
             self.ball_off_tray_steps += not sim.ball_on_tray()
-
-    def _ee_distance(self, q_a, q_b) -> float:
-        """Return the distance (m) between the end effector at q_a and at q_b (n,) each."""
-        ee = self._kinematics(torch.as_tensor(np.stack([q_a, q_b])), jacobian=False,
-                              spheres=False).ee_position
-        return float(torch.linalg.norm(ee[0] - ee[1]))
 
     def render(self) -> DepthFrame:
         """Render the depth camera at the current state."""
