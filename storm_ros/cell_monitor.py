@@ -5,13 +5,14 @@ An rclpy node in its own context (spun on a background thread) that listens to
 /clock, /storm/ee_pose, /storm/command and /diagnostics and publishes
 /goal_pose. Used by scripts/demo, the closed-loop cell tests and the loop
 benchmark, so it keeps its own load small (it shares the cores with the cell
-it measures): rclpy's EventsExecutor, commands read from their CDR bytes, and
-clearance computed when asked for. Clearance is the smallest signed distance
+it measures): rclpy's EventsExecutor, and commands and poses kept as their
+CDR bytes until asked for (clearance too is computed then). Clearance is the smallest signed distance
 between the robot's collision spheres (all links but the fixed base) and the
 scene's obstacles, evaluated at every commanded state.
 """
 
 import atexit
+import contextlib
 import threading
 import time
 
@@ -24,6 +25,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
+from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 from storm_ros.collision.clearance import Clearance
@@ -48,14 +50,17 @@ class CellMonitor:
         self._lock = threading.Lock()
         self._time = 0.0
         self._ee = None
+        self._ee_bytes = None  # the newest /storm/ee_pose, decoded when asked for
         self._commands: list[tuple[float, np.ndarray]] = []
+        self._command_bytes: list[bytes] = []  # received, not decoded yet
         self.diagnostics: dict[str, dict[str, str]] = {}
         self._loss_reports: list[tuple[float, str, str]] = []
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=domain_id)
         self.node = rclpy.create_node('cell_monitor', context=self.context)
         self.node.create_subscription(Clock, '/clock', self._on_clock, 10)
-        self.node.create_subscription(PoseStamped, '/storm/ee_pose', self._on_ee, RELIABLE)
+        self.node.create_subscription(PoseStamped, '/storm/ee_pose', self._on_ee, RELIABLE,
+                                      raw=True)
         self.node.create_subscription(JointTrajectory, '/storm/command', self._on_command,
                                       RELIABLE, raw=True)
         self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics,
@@ -79,18 +84,24 @@ class CellMonitor:
         with self._lock:
             self._time = stamp_to_seconds(msg.clock)
 
-    def _on_ee(self, msg: PoseStamped) -> None:
-        position, quaternion = pose_to_arrays(msg.pose)
+    def _on_ee(self, data: bytes) -> None:
         with self._lock:
-            self._ee = (stamp_to_seconds(msg.header.stamp), position, quaternion)
+            self._ee_bytes = data
 
     def _on_command(self, data: bytes) -> None:
-        try:
-            command = trajectory_to_command(data, self.robot.joint_names)
-        except ValueError:
-            return  # the controller refuses it too; tests inject such commands
         with self._lock:
+            self._command_bytes.append(data)
+
+    def _decode_commands(self) -> list[tuple[float, np.ndarray]]:
+        """Decode the commands received since the last call; return all (caller holds the lock)."""
+        for data in self._command_bytes:
+            try:
+                command = trajectory_to_command(data, self.robot.joint_names)
+            except ValueError:
+                continue  # the controller refuses it too; tests inject such commands
             self._commands.append((command.stamp, command.position[0].copy()))
+        self._command_bytes.clear()
+        return self._commands
 
     def _on_diagnostics(self, msg: DiagnosticArray) -> None:
         now = time.monotonic()
@@ -107,12 +118,17 @@ class CellMonitor:
     def ee_pose(self):
         """Return the latest (stamp, position (3,), quaternion (4,)) or None."""
         with self._lock:
+            data, self._ee_bytes = self._ee_bytes, None
+            if data is not None:
+                msg = deserialize_message(data, PoseStamped)
+                with contextlib.suppress(ValueError):  # non-finite: keep the last good one
+                    self._ee = (stamp_to_seconds(msg.header.stamp), *pose_to_arrays(msg.pose))
             return self._ee
 
     def commands(self) -> list[tuple[float, np.ndarray]]:
         """Return (stamp, q (n,)) of every command received so far."""
         with self._lock:
-            return list(self._commands)
+            return list(self._decode_commands())
 
     def wait_for(self, predicate, wall_timeout: float, what: str):
         """Wait until predicate() is truthy (checked every 20 ms); raise TimeoutError."""
@@ -197,7 +213,7 @@ class CellMonitor:
     def min_clearance_since(self, start: float) -> float:
         """Return the smallest sphere-obstacle clearance (m) of commands stamped >= start."""
         with self._lock:
-            q = [q for t, q in self._commands if t >= start]
+            q = [q for t, q in self._decode_commands() if t >= start]
         if not q:
             return float('inf')
         return float(self._clearance_model.obstacles(np.array(q)).min())

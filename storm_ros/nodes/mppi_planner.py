@@ -3,8 +3,8 @@
 
 Every filtered joint state whose stamp reaches the next control tick (a
 multiple of control_period on the ROS clock, so sim time works) is sent to the
-worker (the 1 kHz stream is subscribed raw and only these are deserialised);
-its plan is published as /storm/command stamped with that state's stamp (the
+worker (the state is subscribed raw and read from its CDR bytes); its plan is
+published as /storm/command (CDR bytes) stamped with that state's stamp (the
 lockstep simulator waits for exactly that). Goals arrive on
 /goal_pose (validated; a bad goal is refused and the last good one stays);
 until the first goal the arm holds its pose. Without a filtered state for
