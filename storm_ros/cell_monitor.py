@@ -6,9 +6,10 @@ An rclpy node in its own context (spun on a background thread) that listens to
 /goal_pose. Used by scripts/demo, the closed-loop cell tests and the loop
 benchmark, so it keeps its own load small (it shares the cores with the cell
 it measures): rclpy's EventsExecutor, and commands and poses kept as their
-CDR bytes until asked for (clearance too is computed then). Clearance is the smallest signed distance
-between the robot's collision spheres (all links but the fixed base) and the
-scene's obstacles, evaluated at every commanded state.
+CDR bytes until asked for (clearance too is computed then). Clearance is the
+smallest signed distance between the robot's collision spheres (all links but
+the fixed base) and the scene's obstacles, evaluated at every commanded
+state.
 """
 
 import atexit

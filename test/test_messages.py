@@ -1,14 +1,16 @@
 """Message conversions that nodes use on their hot paths, against rclpy's own CDR."""
 
+from builtin_interfaces.msg import Duration
 import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from storm_ros.control.reference import JointCommand
-from storm_ros.nodes.cdr import decode_trajectory, JointStateDecoder, JointStateEncoder
+from storm_ros.nodes.cdr import (
+    decode_trajectory, JointStateDecoder, JointStateEncoder, sec_nanosec)
 from storm_ros.nodes.messages import (
-    command_to_cdr, joint_state_arrays, make_joint_state, seconds_to_duration, seconds_to_stamp,
-    stamp_to_seconds, trajectory_to_command)
+    command_to_cdr, joint_state_arrays, make_joint_state, seconds_to_stamp, stamp_to_seconds,
+    trajectory_to_command)
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 
@@ -55,6 +57,11 @@ def test_bytes_that_are_not_such_cdr_are_refused(data):
         JointStateDecoder()(data)
     with pytest.raises(ValueError, match='CDR'):
         trajectory_to_command(data, ['a'])
+
+
+def seconds_to_duration(seconds):
+    sec, nanosec = sec_nanosec(seconds)
+    return Duration(sec=sec, nanosec=nanosec)
 
 
 def trajectory_message(names):

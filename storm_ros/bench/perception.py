@@ -19,8 +19,9 @@ import numpy as np
 from storm_ros.bench.timing import machine, measure, Timing
 from storm_ros.camera import load_camera_settings
 from storm_ros.estimation.joint_state_filter import JointStateFilterSettings, PredictiveEmaFilter
+from storm_ros.nodes.cdr import JointStateDecoder, JointStateEncoder
 from storm_ros.nodes.messages import (
-    cloud_to_xyz, joint_state_arrays, make_joint_state, seconds_to_stamp, xyz_to_cloud)
+    cloud_to_xyz, joint_state_arrays, seconds_to_stamp, xyz_to_cloud)
 from storm_ros.perception.cloud_filter import CloudFilter, PointCloudFilterSettings, STAGES
 from storm_ros.perception.evaluation import SimulatedDepth
 from storm_ros.perception.robot_body import RobotBody
@@ -100,11 +101,13 @@ def run(args) -> None:
     def update():
         flt.update(next(tick) * 1e-3, q, qd)
 
+    encode, decode = JointStateEncoder(names), JointStateDecoder()
+
     def node_path():
-        msg = make_joint_state(names, seconds_to_stamp(next(tick) * 1e-3), q, qd)
+        msg = decode(encode(next(tick) * 1e-3, q, qd))
         position, velocity, _ = joint_state_arrays(msg, names)
-        state = flt.update(next(tick) * 1e-3, position, velocity)
-        make_joint_state(names, msg.header.stamp, state.position, state.velocity)
+        state = flt.update(msg.stamp, position, velocity)
+        encode(msg.header_stamp, state.position, state.velocity)
 
     print(f'joint-state filter update          {measure(update, args.state_repeats)}')
-    print(f'  + JointState parse and build     {measure(node_path, args.state_repeats)}')
+    print(f'  + JointState bytes read, written {measure(node_path, args.state_repeats)}')

@@ -5,7 +5,7 @@ Every ``*_to_*`` reader raises ValueError with a one-line reason for bad input,
 so a node can log it once and keep its last good state.
 """
 
-from builtin_interfaces.msg import Duration, Time
+from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Pose
 import numpy as np
 from sensor_msgs.msg import JointState, PointCloud2, PointField
@@ -23,11 +23,6 @@ def stamp_to_seconds(stamp: Time) -> float:
 def seconds_to_stamp(seconds: float) -> Time:
     sec, nanosec = sec_nanosec(seconds)
     return Time(sec=sec, nanosec=nanosec)
-
-
-def seconds_to_duration(seconds: float) -> Duration:
-    sec, nanosec = sec_nanosec(seconds)
-    return Duration(sec=sec, nanosec=nanosec)
 
 
 def trajectory_to_command(data: bytes, names: list[str]) -> JointCommand:
