@@ -4,8 +4,8 @@ CDR bytes of the cell's two high-rate message types, read and written without rc
 sensor_msgs/JointState (1 kHz) and trajectory_msgs/JointTrajectory (every
 plan) cost a node more in rclpy's conversion between messages and Python
 objects than in all it does with them (measured in docs/realtime.md). The nodes
-subscribe to them raw, publish bytes, and use these functions, which go
-between the bytes and numpy arrays directly.
+subscribe to them raw, publish bytes, and go between the bytes and numpy
+arrays with this module.
 
 The format is plain CDR (XCDR1), what ROS 2's DDS middlewares put on the wire
 and in bags: a 4-byte encapsulation header (byte 1: 1 little-endian, 0
@@ -38,12 +38,11 @@ class CdrReader:
         if len(data) < _ORIGIN or data[0] != 0 or data[1] not in (0, 1):
             raise ValueError('not a plain CDR-serialized message')
         self.order = '<' if data[1] == 1 else '>'
-        order = self.order
         self._data = data
         self._offset = _ORIGIN
-        self._uint32 = struct.Struct(order + 'I')
-        self._int32 = struct.Struct(order + 'i')
-        self._double = np.dtype(order + 'f8')
+        self._uint32 = struct.Struct(self.order + 'I')
+        self._int32 = struct.Struct(self.order + 'i')
+        self._double = np.dtype(self.order + 'f8')
 
     @property
     def offset(self) -> int:
