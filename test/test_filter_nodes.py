@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from rclpy.parameter import Parameter
 from rclpy.parameter_client import AsyncParameterClient
+from rclpy.serialization import serialize_message
 from ros_harness import fresh_domain_id, TestPeer as Peer
 from sensor_msgs.msg import JointState, PointCloud2, PointField
 from storm_ros.camera import load_camera_settings
@@ -184,6 +185,19 @@ def test_bad_states_are_rejected_logged_once_and_counted(robot, joint_filter):
         TIMEOUT, 'diagnostics with the rejected stamps')
     assert values['rejected: joint names'] == '4'
     assert values['rejected: joint values'] == '3'
+
+
+def test_bytes_that_are_no_joint_state_are_refused_and_the_filter_goes_on(robot, joint_filter):
+    process, peer, outputs = joint_filter
+    whole = serialize_message(reversed_state(robot, 45, robot.ready, np.zeros(robot.dof)))
+    seen = len(outputs.messages)
+    for data in (whole[:40], b'\x00\x07' + whole[2:], whole[:4]):  # cut short, foreign CDR
+        peer.states.publish(data)  # rclpy sends any bytes raw: nothing checks them
+        peer.spin_for(0.01)
+    peer.spin_for(QUIET)
+    assert len(outputs.messages) == seen and process.alive()
+    assert fault_lines(process, 'joint state bytes') == 1, process.output()
+    assert exchange(peer, outputs, reversed_state(robot, 46, robot.ready, np.zeros(robot.dof)))
 
 
 def test_far_measurement_resets_once_and_bad_command_is_refused(robot, joint_filter):
