@@ -34,7 +34,7 @@ from storm_ros.nodes.diagnostics import SILENT_KEY
 from storm_ros.nodes.launch import SPIN_TIMEOUT
 from storm_ros.nodes.messages import (
     arrays_to_pose, pose_to_arrays, stamp_to_seconds, trajectory_to_command)
-from storm_ros.nodes.qos import RELIABLE
+from storm_ros.nodes.qos import RELIABLE, SENSOR
 from storm_ros.robot.model import RobotModel
 from storm_ros.robot.transforms import quaternion_error_percent
 from storm_ros.sim.scene import Scene
@@ -59,7 +59,7 @@ class CellMonitor:
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=domain_id)
         self.node = rclpy.create_node('cell_monitor', context=self.context)
-        self.node.create_subscription(Clock, '/clock', self._on_clock, 10)
+        self.node.create_subscription(Clock, '/clock', self._on_clock, SENSOR)  # as TimeSource
         self.node.create_subscription(PoseStamped, '/storm/ee_pose', self._on_ee, RELIABLE,
                                       raw=True)
         self.node.create_subscription(JointTrajectory, '/storm/command', self._on_command,

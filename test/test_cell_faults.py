@@ -106,9 +106,13 @@ def test_a_killed_node_is_reported_and_a_restart_recovers(cell, node, goal_index
             lambda: int(monitor.status_values('/mppi_planner')['scene clouds']) > scenes,
             120.0, 'the planner to get the scene captured again')
     monitor.send_goal_until_accepted(goal['position'], goal['orientation'], 240.0)
-    reached = monitor.wait_until_reached(goal, timeout=8.0, position_tolerance=2e-3,
+    # From wherever the arm braked (it depends on the machine's pace): more time than a
+    # fresh cell's reaching test gives.
+    reached = monitor.wait_until_reached(goal, timeout=12.0, position_tolerance=2e-3,
                                          quaternion_tolerance=0.2)
-    assert reached is not None, f'{goal["name"]}: {monitor.goal_errors(goal)}'
+    assert reached is not None, (f'{goal["name"]}: {monitor.goal_errors(goal)}; '
+                                 f'{monitor.status_values("mppi_planner/controller")}; '
+                                 f'{simulator(monitor)}')
     print(f'{node} restarted: goal reached {time.monotonic() - restarted_at:.1f} s later')
     assert_safe(monitor)
     assert not running.dead()

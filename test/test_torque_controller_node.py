@@ -79,7 +79,10 @@ class LockstepPlanner(Peer):
         self.clock = stamp_to_seconds(msg.clock)
 
     def _on_diagnostics(self, msg: DiagnosticArray) -> None:
-        self.diagnostics = {kv.key: kv.value for kv in msg.status[0].values}
+        # The node also publishes its inputs' status (e.g. /storm/command lost): not this one.
+        for status in msg.status:
+            if status.name.endswith(': simulator'):
+                self.diagnostics = {kv.key: kv.value for kv in status.values}
 
     def _on_cloud(self, msg: PointCloud2) -> None:
         self.cloud = msg
@@ -213,10 +216,16 @@ def test_a_silent_planner_stops_blocking_the_clock_until_it_commands_again(cell)
     planner.set_parameter('lockstep_timeout', 0.2)
     planner.reference = None
     planner.spin_for(0.5)
-    start, wall = planner.clock, time.monotonic()
-    planner.spin_for(1.0)
-    advanced = planner.clock - start
-    assert 0.3 < advanced / (time.monotonic() - wall) < 1.5, 'wall-clock pace without a planner'
+    # A command sent before the silence may still arrive (a reliable repair comes up to a
+    # heartbeat period late on a loaded machine) and make the node wait one timeout more.
+    deadline = time.monotonic() + 10.0
+    while True:
+        start, wall = planner.clock, time.monotonic()
+        planner.spin_for(1.0)
+        pace = (planner.clock - start) / (time.monotonic() - wall)
+        if pace > 0.3 or time.monotonic() > deadline:
+            break
+    assert 0.3 < pace < 1.5, 'wall-clock pace without a planner'
     assert 'running at wall-clock pace' in node.output()
     planner.set_parameter('lockstep_timeout', 60.0)
     planner.hold_here()
