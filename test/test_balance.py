@@ -86,7 +86,7 @@ def test_the_model_and_the_simulated_ball_roll_the_same_way(robot, cell):
     velocity = tray_rotation.T @ sim.data.qvel[robot.dof:robot.dof + 3]  # the free joint's
     ball = planner.controller.costs.ball
     ball.set_state(start, velocity[:2])
-    rotation, position = planner.ee_frame(sim.position)
+    rotation, position = robot.ee_frame(sim.position)
     pose12 = torch.as_tensor(np.concatenate([rotation.ravel(), position])[None].repeat(50, 0),
                              dtype=torch.float32)
     coasting = velocity[:2] * duration
@@ -141,7 +141,7 @@ def test_balance_terms_only_in_the_balance_task(robot):
     for task in ('reach', 'balance'):
         planner = Planner(updated(MPPISettings.defaults(), {'task': task}),
                           CollisionSettings.defaults(), robot)
-        rotation, origin = planner.controller.costs.ball.tray.pose(*planner.ee_frame(q))
+        rotation, origin = planner.controller.costs.ball.tray.pose(*robot.ee_frame(q))
         planner.set_ball(0.0, origin + rotation @ [0.05, 0.0, 0.02], np.zeros(3))
         costs[task] = planner.step(0.0, q, np.zeros(robot.dof), np.zeros(robot.dof)).costs
         assert planner.controller.costs.ball.tray is not None

@@ -40,7 +40,7 @@ def reach(robot, goal, latency: float, delay: float) -> dict:
         cell.submit(plan.command(stamp))
         for _ in range(cell.steps_per_tick):
             cell.step()
-        position, _ = planner.ee_pose(cell.simulator.arm_position)
+        position, _ = planner.robot.ee_pose(cell.simulator.arm_position)
         distance.append(np.linalg.norm(position - goal['position']))
     return {'distance': np.array(distance), 'start_errors': np.array(cell.start_errors),
             **cell.counters}

@@ -64,7 +64,7 @@ def test_tool_axis_constraint_keeps_the_tool_vertical(robot):
                                    orientation_axis_weights=[0.0, 0.0, 1.0])
     controller = MPPIController(robot, settings)
     harness = KinematicHarness(controller, robot.ready)
-    start, down = harness.ee_pose(robot.ready)
+    start, down = robot.ee_pose(robot.ready)
     assert tool_axis_tilt_deg(down) < 1e-6
     goal = {'position': start + np.array([0.15, 0.25, -0.15]), 'orientation': down}
     controller.set_goal(goal['position'], goal['orientation'])

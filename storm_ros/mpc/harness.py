@@ -10,8 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from storm_ros.mpc.controller import MPPIController, RobotState
-from storm_ros.robot.transforms import matrix_to_quat_xyzw, quaternion_error_percent
-import torch
+from storm_ros.robot.transforms import quaternion_error_percent
 
 
 @dataclass
@@ -41,14 +40,6 @@ class KinematicHarness:
         self.state = RobotState(np.asarray(q0, float), np.zeros(n), np.zeros(n))
         self.time = 0.0
         self.keep_plans = keep_plans
-        self._kinematics = controller.robot.kinematics(dtype=torch.float64)
-
-    def ee_pose(self, q) -> tuple[np.ndarray, np.ndarray]:
-        """Return the end-effector position (3,) m and quaternion (x, y, z, w) at q."""
-        result = self._kinematics(torch.as_tensor(np.asarray(q, float)[None]),
-                                  jacobian=False, spheres=False)
-        return (result.ee_position[0].numpy().copy(),
-                matrix_to_quat_xyzw(result.ee_rotation[0].numpy()))
 
     def run(self, duration: float, trace: Trace | None = None, stop_when=None) -> Trace:
         """
@@ -66,7 +57,7 @@ class KinematicHarness:
             qd = plan.qd + qdd * period
             self.time += period
             self.state = RobotState(q, qd, qdd)
-            position, quaternion = self.ee_pose(q)
+            position, quaternion = self.controller.robot.ee_pose(q)
             for name, value in (('time', self.time), ('q', q), ('qd', qd), ('qdd', qdd),
                                 ('ee_position', position), ('ee_quaternion', quaternion)):
                 getattr(trace, name).append(value)

@@ -29,9 +29,7 @@ from storm_ros.mpc.costs.ball import BallCost
 from storm_ros.mpc.costs.self_collision import SelfCollisionTerm
 from storm_ros.mpc.settings import CollisionSettings, MPPISettings
 from storm_ros.robot.model import RobotModel
-from storm_ros.robot.transforms import matrix_to_quat_xyzw
 from storm_ros.sim.scene import Scene
-import torch
 
 SENT_PLANS = 128
 """Plans kept for the prediction: more than a 1 s delay at 100 Hz."""
@@ -59,7 +57,6 @@ class Planner:
                                         logger=logger)
         self._warm_up_kernels()
         self._apply_collision(collision)
-        self._pose = self.robot.kinematics(dtype=torch.float64)
         tray = Scene.load(settings.balance_scene_file).tray
         if tray is None and settings.task == 'balance':
             raise ValueError(f'task balance: {settings.balance_scene_file} has no tray')
@@ -103,17 +100,6 @@ class Planner:
                                          occupied))
         self._apply_collision(self.collision)
 
-    def ee_frame(self, q) -> tuple[np.ndarray, np.ndarray]:
-        """Return the end-effector rotation (3, 3) and position (3,) m at q (base frame)."""
-        result = self._pose(torch.as_tensor(np.asarray(q, float)[None]), jacobian=False,
-                            spheres=False)
-        return result.ee_rotation[0].numpy(), result.ee_position[0].numpy()
-
-    def ee_pose(self, q) -> tuple[np.ndarray, np.ndarray]:
-        """Return the end-effector position (3,) m and quaternion (x, y, z, w) at q."""
-        rotation, position = self.ee_frame(q)
-        return position, matrix_to_quat_xyzw(rotation)
-
     def set_ball(self, stamp: float, position, velocity) -> None:
         """Use a ball estimate at ``stamp`` (s): position (3,) m, velocity (3,) m/s, base."""
         self.ball = (float(stamp), np.asarray(position, float), np.asarray(velocity, float))
@@ -127,7 +113,7 @@ class Planner:
         if abs(stamp - measured_at) > self.controller.settings.ball_timeout:
             ball.clear()
             return
-        rotation, origin = ball.tray.pose(*self.ee_frame(q))
+        rotation, origin = ball.tray.pose(*self.robot.ee_frame(q))
         position = position + velocity * (stamp - measured_at)
         ball.set_state(rotation.T @ (position - origin), rotation.T @ velocity)
 
@@ -165,7 +151,7 @@ class Planner:
         """
         state = self.predict(stamp, q, qd, qdd, delay)
         if self.controller.goal_position is None:
-            self.controller.set_goal(*self.ee_pose(state.q))
+            self.controller.set_goal(*self.robot.ee_pose(state.q))
         start = stamp + max(delay, 0.0)
         self._start_ball(start, state.q)
         plan = self.controller.step(state, start)

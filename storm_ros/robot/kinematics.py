@@ -174,7 +174,7 @@ class LinkPose:
 
     The same maps as Kinematics and LinkPoses, for a node that needs one pose
     per message: torch spends about 0.4 ms on the end effector of one
-    configuration in per-operation overhead, this 0.03 ms.
+    configuration in per-operation overhead, this 0.045 ms (measured quiet).
     """
 
     def __init__(self, tree: KinematicTree, link: str):

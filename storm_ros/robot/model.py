@@ -186,11 +186,15 @@ class RobotModel:
                    dtype: torch.dtype = torch.float32) -> 'RobotKinematics':
         return RobotKinematics(self, device, dtype)
 
-    def ee_pose(self, q) -> tuple[np.ndarray, np.ndarray]:
-        """Return the end-effector position (3,) m and quaternion (4,) x y z w at q (n,) rad."""
+    def ee_frame(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """Return the end-effector rotation (3, 3), position (3,) m, base frame, at q (n,) rad."""
         if self._ee_pose is None:
             self._ee_pose = LinkPose(self.tree, self.ee_link)
-        rotation, position = self._ee_pose(np.asarray(q, float))
+        return self._ee_pose(np.asarray(q, float))
+
+    def ee_pose(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """Return the end-effector position (3,) m and quaternion (4,) x y z w at q (n,) rad."""
+        rotation, position = self.ee_frame(q)
         return position, matrix_to_quat_xyzw(rotation)
 
 

@@ -177,8 +177,8 @@ class SimulatedCell:
         followed = self.controller.command
         if followed is not self._followed and followed is not None:
             self.start_errors.append(float(np.linalg.norm(
-                self.robot.ee_pose(followed.desired(self.time)[0])[0]
-                - self.robot.ee_pose(sim.arm_position)[0])))
+                self.robot.ee_frame(followed.desired(self.time)[0])[1]
+                - self.robot.ee_frame(sim.arm_position)[1])))
         self._followed = followed
         sim.step(tau)
         self.contacts = sim.contacts()
