@@ -51,6 +51,11 @@ def configure_torch(threads: int | None = None) -> None:
     warm_up_thread_pool()
 
 
+WARM_UP_BATCHES = (64, 96)
+"""Batch sizes a CompiledKernel is first called with: after two sizes inductor has
+compiled its dynamic-shape kernel, which then serves every particle count."""
+
+
 class CompiledKernel:
     """
     A pure tensor function run through ``torch.compile``, or eagerly.

@@ -24,7 +24,7 @@ import numpy as np
 from storm_ros.collision.base import SelfCollisionModel
 from storm_ros.data import data_path, DataFileError
 from storm_ros.robot.model import RobotModel
-from storm_ros.runtime import CompiledKernel, configure_torch
+from storm_ros.runtime import CompiledKernel, configure_torch, WARM_UP_BATCHES
 import torch
 from tqdm import tqdm
 import yaml
@@ -168,7 +168,7 @@ class PrunedSelfCollision(SelfCollisionModel):
     def warm_up(self) -> None:
         """Compile the kernel now (two batch sizes: the dynamic-shape kernel), if compiling."""
         if self._kernel.compiled:
-            for batch in (64, 96):
+            for batch in WARM_UP_BATCHES:
                 q = torch.zeros(batch, self.kinematics.model.dof, dtype=self._radius_sum.dtype,
                                 device=self._radius_sum.device)
                 self.penetration(q)

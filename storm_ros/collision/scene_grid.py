@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy import ndimage
-from storm_ros.runtime import CompiledKernel
+from storm_ros.runtime import CompiledKernel, WARM_UP_BATCHES
 import torch
 
 FAR = 10.0
@@ -111,7 +111,7 @@ class SceneCollisionCost:
                                 for _ in range(3))
         distances = torch.full((216,), FAR, dtype=self.dtype, device=self.device)
         with torch.inference_mode():  # as the MPPI step runs: another grad mode would recompile
-            for batch in (64, 96):  # centres laid out as the kinematics gives them
+            for batch in WARM_UP_BATCHES:  # centres laid out as the kinematics gives them
                 rows = torch.zeros(len(self._radius), 3, batch, dtype=self.dtype,
                                    device=self.device)
                 self._nearest_kernel(rows, origin, 0.1, last, stride, distances)
