@@ -1,13 +1,14 @@
 """Message conversions that nodes use on their hot paths, against rclpy's own CDR."""
 
 from builtin_interfaces.msg import Duration
+from geometry_msgs.msg import PoseStamped
 import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 from storm_ros.control.reference import JointCommand
 from storm_ros.nodes.cdr import (
-    decode_trajectory, JointStateDecoder, JointStateEncoder, sec_nanosec)
+    decode_trajectory, encode_pose_stamped, JointStateDecoder, JointStateEncoder, sec_nanosec)
 from storm_ros.nodes.messages import (
     command_to_cdr, joint_state_arrays, make_joint_state, seconds_to_stamp, stamp_to_seconds,
     trajectory_to_command)
@@ -34,12 +35,47 @@ def test_joint_states_read_and_written_as_rclpy_does(names, frame_id):
     np.testing.assert_array_equal(back.velocity, qd)
 
 
-def test_one_decoder_follows_a_stream_whose_names_change():
+@pytest.mark.parametrize('names, frame_id', [(['a', 'bc'], ''), (['abc'], 'f'),
+                                             ([f'panda_joint{i}' for i in range(7)], 'xyz')])
+def test_full_joint_states_go_both_ways_with_rclpy(names, frame_id):
+    decode, encode = JointStateDecoder(), JointStateEncoder(names, frame_id)
+    for k in range(3):  # the decoder's second and third read the offsets it found
+        q, qd, effort = np.random.default_rng(k).normal(size=(3, len(names)))
+        msg = make_joint_state(names, seconds_to_stamp(3.25 + k), q, qd, effort)
+        msg.header.frame_id = frame_id
+        back = deserialize_message(encode(3.25 + k, q, qd, effort), JointState)
+        fields = decode(serialize_message(msg))
+        for got in (back, fields):
+            assert got.name == names
+            for field, values in (('position', q), ('velocity', qd), ('effort', effort)):
+                np.testing.assert_array_equal(getattr(got, field), values)
+        assert back.header == msg.header and fields.header_stamp == (3 + k, 250000000)
+
+
+def test_one_decoder_follows_a_stream_whose_layout_changes():
     decode = JointStateDecoder()
-    for names in (['a', 'b'], ['a', 'b'], ['b', 'a'], ['a', 'b', 'c']):
-        data = JointStateEncoder(names, 'f')(1.0, np.arange(len(names)))
+    stream = [(['a', 'b'], 'f', 2), (['a', 'b'], 'f', 2), (['a', 'b'], 'g', 2),
+              (['a', 'b'], 'g', 0), (['b', 'a'], 'g', 0), (['a', 'b', 'c'], 'g', 3),
+              (['a', 'b', 'c'], 'g', 3)]
+    for k, (names, frame_id, velocities) in enumerate(stream):
+        q = np.arange(len(names)) + k
+        data = JointStateEncoder(names, frame_id)((k, 7 * k), q, q[:velocities] / 2)
         fields = decode(data)
-        assert fields.name == names and fields.position.tolist() == list(range(len(names)))
+        assert fields.header_stamp == (k, 7 * k) and fields.frame_id == frame_id
+        assert fields.name == names and fields.position.tolist() == q.tolist()
+        assert fields.velocity.tolist() == (q[:velocities] / 2).tolist()
+        assert fields.effort.size == 0
+
+
+@pytest.mark.parametrize('frame_id', ['', 'panda_link0'])
+def test_poses_read_by_rclpy_as_written(frame_id):
+    position, quaternion = [0.1, -0.2, 0.3], [0.5, 0.5, -0.5, 0.5]
+    msg = deserialize_message(encode_pose_stamped(4.000000007, frame_id, position, quaternion),
+                              PoseStamped)
+    assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == (4, 7)
+    assert msg.header.frame_id == frame_id
+    p, q = msg.pose.position, msg.pose.orientation
+    assert [p.x, p.y, p.z] == position and [q.x, q.y, q.z, q.w] == quaternion
 
 
 def test_decoded_joint_states_feed_the_same_checks_as_messages():

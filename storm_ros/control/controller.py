@@ -69,6 +69,7 @@ class TorqueController:
             raise ValueError(f'kp and kd need {len(self.limits.lower)} values')
         self.settings = settings
         self._kp, self._kd = np.array(settings.kp), np.array(settings.kd)
+        self._effort_step = self.limits.effort_rate * self.timestep
 
     def reset(self, time: float, position, torque) -> None:
         """Hold position (n,) rad from time (s) on; torque (n,) Nm is the one applied now."""
@@ -147,9 +148,10 @@ class TorqueController:
         q_d, qd_d, qdd_d = self.desired(time)
         tau = (mass_matrix @ qdd_d + bias + self._kp * (q_d - position)
                + self._kd * (qd_d - velocity))
-        step = self.limits.effort_rate * self.timestep
-        tau = tau.clip(self.torque - step, self.torque + step).clip(-self.limits.effort,
-                                                                    self.limits.effort)
+        effort = self.limits.effort  # |self.torque| <= effort: the two ranges overlap
+        lower = np.maximum(self.torque - self._effort_step, -effort)
+        upper = np.minimum(self.torque + self._effort_step, effort)
+        tau = np.minimum(np.maximum(tau, lower), upper)
         self.torque = tau
         return tau
 

@@ -5,6 +5,7 @@ Both give the desired (q, qd, qdd), each (n,) in rad, rad/s, rad/s^2, at a time
 t (s, the simulation/ROS time base of the command stamps).
 """
 
+from bisect import bisect_right
 from dataclasses import dataclass
 
 import numpy as np
@@ -54,16 +55,21 @@ class JointCommand:
         for name, value in zip(('position', 'velocity', 'acceleration', 'times'),
                                (*arrays, times)):
             object.__setattr__(self, name, value)
+        object.__setattr__(self, '_knots', times.tolist())  # bisect on floats: 1 kHz lookups
 
     @property
     def start(self) -> float:
         """Return when the first point is due (s)."""
         return float(self.times[0])
 
+    def segment(self, t: float) -> int:
+        """Return the index of the point whose segment holds t (s): the last one due, else 0."""
+        return max(bisect_right(self._knots, t + 1e-9) - 1, 0)
+
     def desired(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Return the desired position, velocity, acceleration (n,) each at time t (s)."""
-        i = max(int(np.searchsorted(self.times, t + 1e-9, side='right')) - 1, 0)
-        dt = t - self.times[i]
+        i = self.segment(t)
+        dt = t - self._knots[i]
         qdd = self.acceleration[i]
         return (self.position[i] + dt * self.velocity[i] + 0.5 * dt * dt * qdd,
                 self.velocity[i] + dt * qdd, qdd)
@@ -121,6 +127,12 @@ class BrakingReference:
         self.duration = float(np.max(np.abs(self.velocity) / np.asarray(deceleration, float)))
         self.deceleration = (-self.velocity / self.duration if self.duration > 0
                              else np.zeros_like(self.velocity))
+        self._at_rest = (self.start + self.duration * self.velocity
+                         + 0.5 * self.duration * self.duration * self.deceleration,
+                         self.velocity + self.duration * self.deceleration,
+                         np.zeros_like(self.start))
+        for array in self._at_rest:
+            array.setflags(write=False)  # returned at every tick once at rest
 
     def stopped(self, t: float) -> bool:
         """Whether the brake has come to rest at time t (s)."""
@@ -128,8 +140,8 @@ class BrakingReference:
 
     def desired(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Return the desired position, velocity, acceleration (n,) each at time t (s)."""
-        dt = min(max(t - self.stamp, 0.0), self.duration)
-        acceleration = (self.deceleration if t - self.stamp < self.duration
-                        else np.zeros_like(self.start))
+        if t - self.stamp >= self.duration:
+            return self._at_rest
+        dt = max(t - self.stamp, 0.0)
         return (self.start + dt * self.velocity + 0.5 * dt * dt * self.deceleration,
-                self.velocity + dt * self.deceleration, acceleration)
+                self.velocity + dt * self.deceleration, self.deceleration)

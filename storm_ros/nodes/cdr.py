@@ -1,11 +1,11 @@
 """
-CDR bytes of the cell's two high-rate message types, read and written without rclpy.
+CDR bytes of the cell's high-rate message types, read and written without rclpy.
 
-sensor_msgs/JointState (1 kHz) and trajectory_msgs/JointTrajectory (every
-plan) cost a node more in rclpy's conversion between messages and Python
-objects than in all it does with them (measured in docs/realtime.md). The nodes
-subscribe to them raw, publish bytes, and go between the bytes and numpy
-arrays with this module.
+sensor_msgs/JointState (1 kHz), trajectory_msgs/JointTrajectory and
+geometry_msgs/PoseStamped (every plan) cost a node more in rclpy's conversion
+between messages and Python objects than in all it does with them (measured
+in docs/realtime.md). The nodes subscribe to them raw, publish bytes, and go
+between the bytes and numpy arrays with this module.
 
 The format is plain CDR (XCDR1), what ROS 2's DDS middlewares put on the wire
 and in bags: a 4-byte encapsulation header (byte 1: 1 little-endian, 0
@@ -40,6 +40,7 @@ class CdrReader:
         self.order = '<' if data[1] == 1 else '>'
         self._data = data
         self._offset = _ORIGIN
+        self.padding: list[tuple[int, int]] = []  # (offset, size) of the alignment bytes passed
         self._uint32 = struct.Struct(self.order + 'I')
         self._int32 = struct.Struct(self.order + 'i')
         self._double = np.dtype(self.order + 'f8')
@@ -62,6 +63,8 @@ class CdrReader:
         start = self._offset + (-(self._offset - _ORIGIN)) % alignment
         if start + size > len(self._data):
             raise ValueError('CDR message ends early')
+        if start > self._offset:
+            self.padding.append((self._offset, start - self._offset))
         self._offset = start + size
         return start
 
@@ -149,6 +152,11 @@ class CdrWriter:
             self._align(8)
             self._buffer.extend(values.tobytes())
 
+    def float64_array(self, values) -> None:
+        """Write a fixed-size float64 array (or consecutive float64 fields): no count."""
+        self._align(8)
+        self._buffer.extend(np.ascontiguousarray(values, '<f8').tobytes())
+
     def raw(self, data: bytes) -> None:
         """Append bytes laid out by the caller (aligned as they need)."""
         self._buffer.extend(data)
@@ -182,32 +190,77 @@ class JointStateFields:
         return self.header_stamp[0] + self.header_stamp[1] * 1e-9
 
 
+_STAMP_SIZE = 8  # int32 sec, uint32 nanosec, right after the encapsulation header
+_VALUE_FIELDS = 3  # position, velocity, effort
+
+
+@dataclass(frozen=True)
+class _JointStateLayout:
+    """
+    Where the parts of one JointState message lie that vary within a stream.
+
+    Messages of one stream differ only in their stamp (bytes 4-12), their
+    values and their alignment bytes (which writers need not zero); ``fixed``
+    holds every other byte as (offset, bytes) runs, ``spans`` the (offset,
+    count) of the position, velocity and effort doubles.
+    """
+
+    length: int
+    fixed: tuple[tuple[int, bytes], ...]
+    spans: tuple[tuple[int, int], ...]
+    order: str
+    frame_id: str
+    names: list[str]
+
+    @classmethod
+    def parse(cls, data: bytes) -> tuple['_JointStateLayout', JointStateFields]:
+        """Return the layout of one message and its fields, read field by field."""
+        reader = CdrReader(data)
+        stamp, frame_id, names = reader.sec_nanosec(), reader.string(), reader.strings()
+        values, spans = [], []
+        for _ in range(_VALUE_FIELDS):
+            array = reader.doubles()
+            values.append(array)
+            spans.append((reader.offset - 8 * array.size, array.size))
+        fixed, start = [], 0
+        for cut, size in sorted([(_ORIGIN, _STAMP_SIZE), *((o, 8 * c) for o, c in spans),
+                                 *reader.padding]):
+            if cut > start:
+                fixed.append((start, data[start:cut]))
+            start = cut + size
+        if start < len(data):
+            fixed.append((start, data[start:]))
+        layout = cls(len(data), tuple(fixed), tuple(spans), reader.order, frame_id, names)
+        return layout, JointStateFields(stamp, frame_id, names, *values)
+
+    def matches(self, data: bytes) -> bool:
+        """Whether a message has this layout: its length and all fixed bytes."""
+        return len(data) == self.length and all(
+            data.startswith(run, offset) for offset, run in self.fixed)
+
+
 class JointStateDecoder:
     """
     Decodes CDR-serialized sensor_msgs/JointState messages of one stream.
 
-    Every message of a stream repeats the joint names: their bytes are
-    compared with the last message's and parsed only when they differ (a
-    third of the decoding time at 1 kHz).
+    A message is read field by field once; the following ones with the same
+    bytes but for the stamp and the values (the names, the counts) are read at
+    the offsets found then: 4 us instead of 18 us at 1 kHz (bench messages).
     """
 
     def __init__(self):
-        self._names_bytes = None
-        self._names = []
+        self._layout = None
 
     def __call__(self, data: bytes) -> JointStateFields:
-        """Return the fields of one message."""
-        reader = CdrReader(data)
-        stamp, frame_id = reader.sec_nanosec(), reader.string()
-        reader.align(4)
-        start = reader.offset
-        if self._names_bytes is not None and data.startswith(self._names_bytes, start):
-            reader.skip(len(self._names_bytes))
-        else:
-            self._names = reader.strings()
-            self._names_bytes = data[start:reader.offset]
-        return JointStateFields(stamp, frame_id, self._names, reader.doubles(),
-                                reader.doubles(), reader.doubles())
+        """Return the fields of one message; its arrays may be read-only views into data."""
+        layout = self._layout
+        if layout is None or not layout.matches(data):
+            self._layout, fields = _JointStateLayout.parse(data)
+            return fields
+        stamp = struct.unpack_from(layout.order + 'iI', data, _ORIGIN)
+        dtype = layout.order + 'f8'
+        return JointStateFields(stamp, layout.frame_id, layout.names, *(
+            np.frombuffer(data, dtype, count, offset) for offset, count in layout.spans))
 
 
 class JointStateEncoder:
@@ -218,7 +271,14 @@ class JointStateEncoder:
         writer.time((0, 0))
         writer.string(frame_id)
         writer.strings(names)
-        self._after_stamp = writer.data()[_ORIGIN + 8:]
+        self._after_stamp = writer.data()[_ORIGIN + _STAMP_SIZE:]
+        self._joints = len(names)
+        zeros = np.zeros(self._joints)
+        template = self._write((0, 0), zeros, zeros, zeros)
+        spans = _JointStateLayout.parse(template)[0].spans
+        # with one value per joint in each field: the bytes before each field's values
+        starts = [_ORIGIN + _STAMP_SIZE, *(offset + 8 * count for offset, count in spans)]
+        self._between = [template[a:offset] for a, (offset, _) in zip(starts, spans)]
 
     def __call__(self, stamp: float | tuple[int, int], position, velocity=(),
                  effort=()) -> bytes:
@@ -228,6 +288,16 @@ class JointStateEncoder:
         stamp: s, or exact (sec, nanosec); position, velocity, effort: (k,) in
         the order of the names, or empty.
         """
+        values = [np.asarray(v, '<f8') for v in (position, velocity, effort)]
+        if self._joints == 0 or any(v.shape != (self._joints,) for v in values):
+            return self._write(stamp, *values)
+        parts = [_ENCAPSULATION_LE, struct.pack(
+            '<iI', *(stamp if isinstance(stamp, tuple) else sec_nanosec(stamp)))]
+        for run, array in zip(self._between, values):
+            parts += (run, array.tobytes())
+        return b''.join(parts)
+
+    def _write(self, stamp, position, velocity, effort) -> bytes:
         writer = CdrWriter()
         writer.time(stamp)
         writer.raw(self._after_stamp)
@@ -349,4 +419,13 @@ def encode_trajectory(stamp: float, names, times, position, velocity, accelerati
         nanoseconds = np.round((np.asarray(times[1:]) - stamp) * 1e9).astype(np.int64)
         records['sec'], records['nanosec'] = np.divmod(nanoseconds, 1_000_000_000)
         writer.raw(records.tobytes())
+    return writer.data()
+
+
+def encode_pose_stamped(stamp: float, frame_id: str, position, quaternion) -> bytes:
+    """Return a geometry_msgs/PoseStamped as CDR bytes; position (3,) m, quaternion x y z w."""
+    writer = CdrWriter()
+    writer.time(stamp)
+    writer.string(frame_id)
+    writer.float64_array(np.concatenate([position, quaternion]))
     return writer.data()

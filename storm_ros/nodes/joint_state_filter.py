@@ -57,6 +57,7 @@ class JointStateFilterNode(Node):
         self.filter.clear()
         self._last_output = None  # (header stamp, CDR bytes) of the last published state
         self._command = None
+        self._held = (None, 0)  # (command, segment) whose acceleration the filter holds
         self._publish_due = Periodic()
 
     def _on_settings(self, settings: JointStateFilterSettings) -> None:
@@ -83,9 +84,12 @@ class JointStateFilterNode(Node):
             self.reporter.fault('joint values' if names_ok else 'joint names', str(exc))
             return
         stamp = msg.stamp
-        if self._command is not None and self.filter.stamp is not None:
-            self.filter.set_command(self._command.stamp,
-                                    self._command.desired(self.filter.stamp)[2])
+        command = self._command
+        if command is not None and self.filter.stamp is not None:
+            segment = command.segment(self.filter.stamp)
+            if self._held[0] is not command or self._held[1] != segment:
+                self.filter.set_command(command.stamp, command.acceleration[segment])
+                self._held = (command, segment)
         try:
             state = self.filter.update(stamp, position, velocity)
         except StampError as exc:
