@@ -162,6 +162,9 @@ def test_quaternion_round_trip():
     quat = rng.normal(size=(500, 4))
     quat /= np.linalg.norm(quat, axis=1, keepdims=True)
     quat[quat[:, 3] < 0] *= -1
-    np.testing.assert_allclose(matrix_to_quat_xyzw(quat_xyzw_to_matrix(quat)), quat, atol=1e-9)
+    matrices = quat_xyzw_to_matrix(quat)
+    np.testing.assert_allclose(matrix_to_quat_xyzw(matrices), quat, atol=1e-9)
+    one_by_one = [matrix_to_quat_xyzw(m) for m in matrices]  # the single-matrix path
+    np.testing.assert_allclose(one_by_one, quat, atol=1e-9)
     with pytest.raises(ValueError):
         quat_xyzw_to_matrix([0, 0, 0, 0])

@@ -22,6 +22,9 @@ from storm_ros.robot.transforms import quat_xyzw_to_matrix
 from storm_ros.settings import settings_from_mapping
 import torch
 
+BEST_ROLLOUTS = 5
+"""How many of the cheapest rollouts a plan carries the end-effector paths of (markers)."""
+
 
 @dataclass(frozen=True)
 class RobotState:
@@ -41,9 +44,10 @@ class Plan:
     state at ``time`` and the acceleration to hold over the next control
     period. step_times (H,): end time of every horizon step relative to
     ``time``; mean_q/mean_qd/mean_qdd (H, n): the mean trajectory after the
-    update. best_ee_positions (k, H, 3): end-effector paths of the k cheapest
-    rollouts (base frame, m). costs: each weighted cost term of the cheapest
-    rollout summed over the horizon; total_cost: its discounted total.
+    update. best_ee_positions (k, H, 3): end-effector paths of the k <=
+    BEST_ROLLOUTS cheapest rollouts (base frame, m). costs: each weighted cost
+    term of the cheapest rollout summed over the horizon; total_cost: its
+    discounted total.
     """
 
     time: float
@@ -256,7 +260,7 @@ class MPPIController:
         k, h = rollout.shape
         mean = integrate(self._tensor(state.q), self._tensor(state.qd), self.mean[None],
                          self.dt)
-        cheapest = torch.topk(total, min(5, k), largest=False).indices
+        cheapest = torch.topk(total, min(BEST_ROLLOUTS, k), largest=False).indices
         ee = rollout.kinematics.ee_position.reshape(k, h, 3)[cheapest]
         return Plan(
             time=t, q=np.asarray(state.q, float).copy(), qd=np.asarray(state.qd, float).copy(),

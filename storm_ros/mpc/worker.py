@@ -16,11 +16,10 @@ import time
 import traceback
 
 import numpy as np
-from storm_ros.mpc.controller import Plan
+from storm_ros.mpc.controller import BEST_ROLLOUTS, Plan
 
 COST_TERMS = ('pose', 'stop', 'velocity', 'joint_limits', 'manipulability',
               'self_collision', 'scene_collision', 'tray_tilt', 'ball')
-BEST_ROLLOUTS = 5
 
 
 @dataclass

@@ -41,7 +41,7 @@ from storm_ros.mpc.governor import ParticleGovernor
 from storm_ros.mpc.settings import (
     CollisionSettings, MPPISettings, PLANNER_FILE, PLANNER_NODE)
 from storm_ros.mpc.worker import PlannerWorker
-from storm_ros.nodes.cdr import JointStateDecoder
+from storm_ros.nodes.cdr import encode_pose_stamped, JointStateDecoder
 from storm_ros.nodes.clock_reset import on_clock_reset
 from storm_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC, FaultReporter
 from storm_ros.nodes.launch import run_node
@@ -364,15 +364,11 @@ class MPPIPlannerNode(Node):
         with self._lock:
             self._delays.add(latency)
         self.reporter.count('commands')
-        stamp = seconds_to_stamp(plan.time)
-        pose = self.robot.ee_pose(plan.q)
-        msg = PoseStamped()
-        msg.header.stamp, msg.header.frame_id = stamp, self.options.current.base_frame
-        msg.pose = arrays_to_pose(*pose)
-        self.ee_publisher.publish(msg)
+        self.ee_publisher.publish(encode_pose_stamped(
+            plan.time, self.options.current.base_frame, *self.robot.ee_pose(plan.q)))
         if plan.time - self._last_markers >= self.options.current.markers_period:
             self._last_markers = plan.time
-            self.marker_publisher.publish(self._markers(plan, stamp))
+            self.marker_publisher.publish(self._markers(plan, seconds_to_stamp(plan.time)))
 
     def _command(self, plan) -> bytes:
         """Return the CDR bytes of the plan's JointTrajectory."""
