@@ -31,7 +31,7 @@ from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 from storm_ros.collision.clearance import Clearance
 from storm_ros.nodes.diagnostics import SILENT_KEY
-from storm_ros.nodes.launch import spin_events, SPIN_TIMEOUT
+from storm_ros.nodes.launch import SPIN_TIMEOUT
 from storm_ros.nodes.messages import (
     arrays_to_pose, pose_to_arrays, stamp_to_seconds, trajectory_to_command)
 from storm_ros.nodes.qos import RELIABLE, SENSOR
@@ -76,7 +76,8 @@ class CellMonitor:
 
     def _spin(self) -> None:
         try:
-            spin_events(self.executor, lambda: not self._closed.is_set() and self.context.ok())
+            while not self._closed.is_set() and self.context.ok():
+                self.executor.spin_once(timeout_sec=SPIN_TIMEOUT)
         except (ExternalShutdownException, rclpy.executors.ShutdownException):
             pass
 
