@@ -3,6 +3,7 @@
 from pathlib import Path
 
 import pytest
+from storm_ros.gc_freeze import freeze_start_up_objects
 from storm_ros.robot.model import RobotModel
 import torch
 import yaml
@@ -14,6 +15,18 @@ def load_test_data(name: str):
     """Read a YAML file under test/data."""
     with open(DATA / name) as stream:
         return yaml.safe_load(stream)
+
+
+@pytest.fixture(autouse=True)
+def short_garbage_collections():
+    """
+    Freeze what earlier tests left alive before each test.
+
+    The test process holds the suite's imports and fixtures; one full
+    collection over them took 0.25-0.3 s (measured), a stall in which a
+    test's stand-in node missed 0.3 s of a 1 kHz best-effort stream.
+    """
+    freeze_start_up_objects()
 
 
 @pytest.fixture(scope='session')

@@ -16,6 +16,7 @@ import time
 import traceback
 
 import numpy as np
+from storm_ros.gc_freeze import freeze_start_up_objects
 from storm_ros.mpc.controller import BEST_ROLLOUTS, Plan
 
 COST_TERMS = ('pose', 'stop', 'velocity', 'joint_limits', 'manipulability',
@@ -235,6 +236,7 @@ def _worker_main(pipe, memory_name, layout, settings_cls, settings_values, colli
         pipe.send(('failed', traceback.format_exc()))
         shared.close()
         return
+    freeze_start_up_objects()
     pipe.send(('ready',))
     version = [0]
     try:

@@ -3,6 +3,7 @@
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
+from storm_ros.gc_freeze import freeze_start_up_objects
 
 SPIN_TIMEOUT = 0.1
 """Longest wait (s) of one spin_once, so shutdown is noticed within it."""
@@ -18,12 +19,14 @@ def run_node(node_factory, args=None) -> None:
     here with a 1 kHz JointState subscription, 15 % of a core against 63 % for
     the SingleThreadedExecutor (and 47 % for its raw subscriptions), every
     message and timer served. Its ``spin()`` of the pinned rclpy 7.1.6 busy-loops
-    and serves nothing, hence the loop.
+    and serves nothing, hence the loop. What start-up left alive is frozen out
+    of garbage collection first (``freeze_start_up_objects``).
     """
     rclpy.init(args=args)
     node = None
     try:
         node = node_factory()
+        freeze_start_up_objects()
         executor = EventsExecutor(context=node.context)
         executor.add_node(node)
         while rclpy.ok(context=node.context):
