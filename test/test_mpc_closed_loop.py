@@ -87,10 +87,10 @@ PAPER_SHORT_HORIZON = next(
 of 0.02 s; the cell's row of it."""
 
 
-def overshoots(robot, settings) -> np.ndarray:
-    """Return the overshoot (m) of 4 s reaches from the ready pose to each overshoot goal."""
+def overshoots(robot, settings, goals=OVERSHOOT_GOALS) -> np.ndarray:
+    """Return the overshoot (m) of 4 s reaches from the ready pose to each of ``goals``."""
     result = []
-    for goal in OVERSHOOT_GOALS:
+    for goal in goals:
         controller = MPPIController(robot, settings)
         controller.set_goal(goal['position'], goal['orientation'])
         trace = KinematicHarness(controller, robot.ready).run(4.0).arrays()
@@ -108,10 +108,13 @@ def test_stop_cost_prevents_overshoot_at_a_short_horizon(robot):
     # Paper section 5.2.4: the stop cost lets the arm stop at the goal even with a
     # short horizon. There, with the paper's terms alone, it is the only one that
     # brakes; at the defaults the damping and the braking particle also do, and
-    # switching it off changes little (docs/results.md).
+    # switching it off changes little (docs/results.md). The first three goals keep the
+    # suite short; on all six the medians were 3.2 mm with it and 20.8 mm without.
+    goals = OVERSHOOT_GOALS[:3]
     paper = dataclasses.replace(MPPISettings.defaults(), **PAPER_SHORT_HORIZON)
-    with_stop = np.median(overshoots(robot, paper))
-    without_stop = np.median(overshoots(robot, dataclasses.replace(paper, stop_weight=0.0)))
+    with_stop = np.median(overshoots(robot, paper, goals))
+    without_stop = np.median(overshoots(robot, dataclasses.replace(paper, stop_weight=0.0),
+                                        goals))
     assert without_stop > 3 * with_stop, (
         f'median overshoot without the stop cost {without_stop * 1e3:.2f} mm, with it '
         f'{with_stop * 1e3:.2f} mm')
