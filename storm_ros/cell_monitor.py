@@ -33,7 +33,7 @@ from storm_ros.collision.clearance import Clearance
 from storm_ros.nodes.diagnostics import SILENT_KEY
 from storm_ros.nodes.launch import SPIN_TIMEOUT
 from storm_ros.nodes.messages import (
-    arrays_to_pose, pose_to_arrays, stamp_to_seconds, trajectory_to_command)
+    arrays_to_pose, pose_to_arrays, seconds_to_stamp, stamp_to_seconds, trajectory_to_command)
 from storm_ros.nodes.qos import RELIABLE, SENSOR
 from storm_ros.robot.model import RobotModel
 from storm_ros.robot.transforms import quaternion_error_percent
@@ -156,9 +156,12 @@ class CellMonitor:
                     and self.subscribers('/goal_pose') >= goal_subscribers)
         self.wait_for(ready, timeout, 'the planner to start')
 
-    def send_goal(self, position, orientation, frame_id: str = 'panda_link0') -> None:
+    def send_goal(self, position, orientation, frame_id: str = 'panda_link0',
+                  stamp: float = 0.0) -> None:
+        """Publish a goal; one stamped ahead of the clock takes effect at its stamp (s)."""
         msg = PoseStamped()
         msg.header.frame_id = frame_id
+        msg.header.stamp = seconds_to_stamp(stamp)
         msg.pose = arrays_to_pose(position, orientation)
         self.goal_publisher.publish(msg)
 

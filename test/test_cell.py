@@ -149,8 +149,11 @@ def test_rate_governor_lowers_the_particle_count_and_the_goal_is_reached(cell):
 def test_bad_goals_are_refused_and_the_last_good_goal_stays(cell):
     running, monitor = cell
     good = load_goals()[2]
-    monitor.send_goal(good['position'], good['orientation'])
-    monitor.wait_for(lambda: monitor.sim_time() > 0.5, 120.0, 'motion towards the goal')
+    # Stamped ahead of the clock, the goal takes effect at the tick of its stamp, whenever
+    # its message arrives (reproducible lockstep runs).
+    stamp = round(monitor.sim_time() + 0.3, 2)
+    monitor.send_goal(good['position'], good['orientation'], stamp=stamp)
+    monitor.wait_for(lambda: monitor.sim_time() > stamp + 0.2, 120.0, 'motion towards the goal')
     monitor.send_goal([math.nan, 0.0, 0.3], [1.0, 0.0, 0.0, 0.0])
     monitor.send_goal([0.4, 0.0, 0.3], [0.0, 0.0, 0.0, 0.0])
     monitor.send_goal([0.4, 0.0, 0.3], [1.0, 0.0, 0.0, 0.0], frame_id='world')
@@ -158,6 +161,7 @@ def test_bad_goals_are_refused_and_the_last_good_goal_stays(cell):
     reached = monitor.wait_until_reached(good, timeout=8.0, position_tolerance=2e-3,
                                          quaternion_tolerance=0.2)
     assert reached is not None
+    assert planner_values(monitor)['goal_applied_at'] == f'{stamp:.3f}'
     log = running.processes['mppi_planner'].output()
     for reason in ('NaN or infinite', 'zero-norm quaternion', "frame 'world'", 'beyond'):
         assert reason in log, reason

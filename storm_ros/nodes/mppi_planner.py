@@ -5,10 +5,12 @@ Every filtered joint state whose stamp reaches the next control tick (a
 multiple of control_period on the ROS clock, so sim time works) is sent to the
 worker (the state is subscribed raw and read from its CDR bytes); its plan is
 published as /storm/command (CDR bytes) stamped with that state's stamp (the
-lockstep simulator waits for exactly that). Goals arrive on
-/goal_pose (validated; a bad goal is refused and the last good one stays);
-until the first goal the arm holds its pose. Without a filtered state for
-stale_state_timeout the node stops commanding (the controller's watchdog
+lockstep simulator waits for exactly that). Goals arrive on /goal_pose
+(validated; a bad goal is refused and the last good one stays); a goal stamped
+later than the newest state takes effect with the first state stamped at or
+after it (storm_ros.mpc.goal.GoalSchedule: reproducible lockstep runs), any
+other at once; until the first goal the arm holds its pose. Without a filtered
+state for stale_state_timeout the node stops commanding (the controller's watchdog
 brakes) and says so; it resumes by itself. When the clock goes back (the
 simulator restarted) the node forgets the ticks, latencies and plans of the old
 run, drops a plan still in flight, and the worker starts its optimiser afresh.
@@ -36,7 +38,8 @@ from std_msgs.msg import ColorRGBA
 from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.estimation.ball_tracker import BallTracker
 from storm_ros.mpc.delay import DelayEstimator, parse_delay
-from storm_ros.mpc.goal import validate_goal
+from storm_ros.mpc.goal import (
+    GOAL_FOREIGN_STAMP, GOAL_WAITS, GoalSchedule, validate_goal)
 from storm_ros.mpc.governor import ParticleGovernor
 from storm_ros.mpc.settings import (
     CollisionSettings, MPPISettings, PLANNER_FILE, PLANNER_NODE)
@@ -135,6 +138,8 @@ class MPPIPlannerNode(Node):
         self.worker.start()
         self._lock = threading.Lock()
         self._goal = None
+        self._goal_applied_at = None  # stamp (s) of the first state planned for self._goal
+        self._goals = GoalSchedule(max_lead=CLOCK_MISMATCH)
         self._last_q = None
         self._compute_times = deque(maxlen=200)
         self._unreported_times = []
@@ -177,6 +182,7 @@ class MPPIPlannerNode(Node):
         self._last_plan = None
         self._last_markers = -math.inf
         self._stale = False
+        self._goals.waiting = None  # its stamp was on the old run's clock
 
     def _on_clock_reset(self, _before: float, _after: float) -> None:
         with self._lock:
@@ -210,21 +216,37 @@ class MPPIPlannerNode(Node):
 
     def _on_goal(self, msg: PoseStamped) -> None:
         options = self.options.current
+        stamp = stamp_to_seconds(msg.header.stamp)
         try:
             position, quaternion = pose_to_arrays(msg.pose)
-            position, quaternion = validate_goal(position, quaternion, msg.header.frame_id,
-                                                 options.base_frame, self._shoulder,
-                                                 options.max_reach)
+            goal = validate_goal(position, quaternion, msg.header.frame_id,
+                                 options.base_frame, self._shoulder, options.max_reach)
         except ValueError as exc:  # GoalError included
             kind = getattr(exc, 'kind', 'values')
             self.reporter.fault(f'goal {kind}', f'goal refused, keeping the previous one: {exc}')
             return
         with self._lock:
-            self._goal = (position, quaternion)
-        self.worker.set_goal(position, quaternion)
+            newest = self._last_state_stamp
+            when = self._goals.offer(stamp, goal, newest)
         self.reporter.count('goals accepted')
-        self.reporter.log('new goal', f'new goal: position {np.round(position, 4).tolist()}, '
-                          f'orientation {np.round(quaternion, 4).tolist()}')
+        if when == GOAL_WAITS:
+            self.reporter.log('goal waits', f'goal waits for its stamp, {stamp:.3f} s')
+            return
+        if when == GOAL_FOREIGN_STAMP:
+            self.reporter.fault('goal stamp', f'goal stamped {stamp:.3f} s, far from the newest '
+                                f'joint state ({newest:.3f} s): taken at once (does the sender '
+                                'use use_sim_time like this node?)', rejected=False)
+        self._apply_goal(goal, newest or 0.0)
+
+    def _apply_goal(self, goal, stamp: float) -> None:
+        """Plan for ``goal`` (position (3,), quaternion (4,)) from the state stamped ``stamp``."""
+        position, quaternion = goal
+        with self._lock:
+            self._goal, self._goal_applied_at = goal, stamp
+        self.worker.set_goal(position, quaternion)
+        self.reporter.log('new goal', f'new goal from {stamp:.3f} s: position '
+                          f'{np.round(position, 4).tolist()}, orientation '
+                          f'{np.round(quaternion, 4).tolist()}')
 
     def _on_state(self, data: bytes) -> None:
         self.reporter.heard('/storm/joint_states_filtered')
@@ -265,6 +287,9 @@ class MPPIPlannerNode(Node):
             qdd = self._last_qdd
             self._delay = self._delays.delay(self.options.current.delay_compensation)
             delay = self._delay
+            goal = self._goals.due(stamp)
+        if goal is not None:
+            self._apply_goal(goal, stamp)
         if self.worker.request(stamp, q, qd, qdd, delay) is None:
             with self._lock:
                 self._next_tick = tick
@@ -425,6 +450,7 @@ class MPPIPlannerNode(Node):
     def _publish_diagnostics(self) -> None:
         with self._lock:
             plan, goal, stale = self._last_plan, self._goal, self._stale
+            applied_at, waiting = self._goal_applied_at, self._goals.waiting
             times = np.array(self._compute_times) * 1e3
             unreported, self._unreported_times = self._unreported_times, []
             stamps = np.array(self._plan_stamps)
@@ -453,6 +479,10 @@ class MPPIPlannerNode(Node):
         values['pose_position_weight'] = str(self.mppi.current.pose_position_weight)
         values['start_delay_ms'] = f'{1e3 * self._delay:.1f}'
         values['particles_in_use'] = str(self._worker_settings().num_particles)
+        if applied_at is not None:
+            values['goal_applied_at'] = f'{applied_at:.3f}'
+        if waiting is not None:
+            values['goal_waits_until'] = f'{waiting[0]:.3f}'
 
         tracker = self.ball_tracker
         if tracker.stamp is not None:
