@@ -18,3 +18,7 @@ joint_state_filter:
     # Publish the first filtered state of every control period (s): the planner and the
     # point-cloud filter read 100 Hz instead of the 1 kHz measurements.
     publish_period: 0.01
+    # Lockstep only (the cell launcher sets it there): the states after a published one
+    # wait for the command planned from it, so every run predicts with the same command
+    # (storm_ros.estimation.lockstep_order). 0 here: never wait.
+    lockstep_wait: 0.0

@@ -17,6 +17,10 @@ import tempfile
 import yaml
 
 CELL_NODES = ('torque_controller', 'joint_state_filter', 'pointcloud_filter', 'mppi_planner')
+LOCKSTEP_FILTER_WAIT = 0.5
+"""The joint_state_filter's ``lockstep_wait`` in a lockstep cell (s of wall time). Its
+wait only starts once the simulator has stepped on, i.e. holds the command, so the
+filter's copy is in flight; half a second covers a reliable repair on a loaded machine."""
 
 
 def ros_value(value) -> str:
@@ -102,6 +106,8 @@ class Cell:
             return {'mode': 'lockstep' if lockstep else 'realtime'}
         if node == 'bag_recorder':
             return {}  # receive times on the system clock, as ros2 bag record
+        if node == 'joint_state_filter' and lockstep:
+            return {'use_sim_time': True, 'lockstep_wait': LOCKSTEP_FILTER_WAIT}
         return {'use_sim_time': True}
 
     def start(self, node: str, parameters: dict) -> NodeProcess:

@@ -36,6 +36,10 @@ class JointStateFilterSettings:
     publish_period: float = setting(
         'publish the first filtered state of each period of stamp time (s; 0: every one)',
         0.0, 1.0)
+    lockstep_wait: float = setting(
+        'lockstep simulator: filter the states after a published one only once the command '
+        'planned from it is in, waiting at most this long (s of wall time; 0: never wait)',
+        0.0, 60.0)
 
     @classmethod
     def defaults(cls) -> 'JointStateFilterSettings':

@@ -12,7 +12,9 @@ unknown joints, NaN, non-increasing stamps, bad commands) costs one log line
 per kind per second and shows in /diagnostics; the estimate stays as it was. A message
 with exactly the last accepted stamp is the lockstep simulator re-sending a
 tick's state (its first may have gone out before every subscriber matched):
-the last output goes out again. When the clock goes back (the simulator
+the last output goes out again. With ``lockstep_wait`` (the lockstep cell)
+the states after a published one wait for the command planned from it
+(storm_ros.estimation.lockstep_order). When the clock goes back (the simulator
 restarted) the filter forgets its estimate and command and starts afresh.
 Silence on either input is reported in /diagnostics.
 """
@@ -21,6 +23,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from storm_ros.estimation.joint_state_filter import (
     JointStateFilterSettings, PredictiveEmaFilter, StampError)
+from storm_ros.estimation.lockstep_order import LockstepOrder
 from storm_ros.nodes.cdr import JointStateDecoder, JointStateEncoder
 from storm_ros.nodes.clock_reset import on_clock_reset
 from storm_ros.nodes.diagnostics import FaultReporter
@@ -45,6 +48,7 @@ class JointStateFilterNode(Node):
         self.reporter = FaultReporter(self)
         self._decode_state = JointStateDecoder()
         self._encode_state = JointStateEncoder(self.names)
+        self._order = LockstepOrder(self.parameters.current.lockstep_wait)
         self._forget()
         self._clock_reset = on_clock_reset(self, lambda *_: self._forget())
         self.publisher = self.create_publisher(JointState, '/storm/joint_states_filtered', SENSOR)
@@ -59,9 +63,11 @@ class JointStateFilterNode(Node):
         self._command = None
         self._held = (None, 0)  # (command, segment) whose acceleration the filter holds
         self._publish_due = Periodic()
+        self._order.clear()
 
     def _on_settings(self, settings: JointStateFilterSettings) -> None:
         self.filter.settings = settings
+        self._order.timeout = settings.lockstep_wait
 
     def _on_joint_state(self, data: bytes) -> None:
         self.reporter.count('received')
@@ -75,6 +81,16 @@ class JointStateFilterNode(Node):
             self.publisher.publish(self._last_output[1])
             self.reporter.count('repeated')
             return
+        if self._order.arrive(msg):
+            self.reporter.count('waited for their command')
+        self._filter_ready()
+
+    def _filter_ready(self) -> None:
+        """Filter the states that lockstep order lets through."""
+        while (msg := self._order.next_state()) is not None:
+            self._filter(msg)
+
+    def _filter(self, msg) -> None:
         try:
             position, velocity, effort = joint_state_arrays(msg, self.names)
             if velocity is None:
@@ -106,6 +122,7 @@ class JointStateFilterNode(Node):
         self._last_output = (msg.header_stamp, self._encode_state(
             msg.header_stamp, state.position, state.velocity, () if effort is None else effort))
         self.publisher.publish(self._last_output[1])
+        self._order.published(stamp)
         self.reporter.count('published')
 
     def _on_command(self, data: bytes) -> None:
@@ -114,6 +131,9 @@ class JointStateFilterNode(Node):
             self._command = trajectory_to_command(data, self.names)
         except ValueError as exc:
             self.reporter.fault('command', str(exc))
+            return
+        self._order.command(self._command.stamp)
+        self._filter_ready()
 
 
 def main(args=None) -> None:

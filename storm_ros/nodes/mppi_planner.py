@@ -384,8 +384,10 @@ class MPPIPlannerNode(Node):
             self._plan_from(waiting)
         if stale:
             return
-        self.command_publisher.publish(self._command(plan))
+        # The clock is read before publishing: in lockstep the simulator may step on to
+        # the next tick as soon as the command is out, and a late read would count that.
         latency = self.get_clock().now().nanoseconds * 1e-9 - plan.state_stamp
+        self.command_publisher.publish(self._command(plan))
         with self._lock:
             self._delays.add(latency)
         self.reporter.count('commands')
