@@ -25,15 +25,15 @@ class LockstepOrder:
     def __init__(self, timeout: float, clock=time.monotonic):
         self.timeout = timeout
         self.clock = clock
+        self.clear()
+
+    def clear(self) -> None:
+        """Forget stamps and held states (the simulator restarted)."""
         self._published = None  # stamp (s) of the last published state
         self._newest_command = None  # stamp (s) of the newest accepted command
         self._absent = False
         self._held = []  # states not filtered yet, in arrival order
         self._held_since = None
-
-    def clear(self) -> None:
-        """Forget stamps and held states (the simulator restarted)."""
-        self.__init__(self.timeout, self.clock)
 
     def arrive(self, state) -> bool:
         """Queue one state (any object) behind the ones held; return whether it must wait."""
