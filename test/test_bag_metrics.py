@@ -27,8 +27,8 @@ def stamp(typestore, seconds: float):
                        frame_id='panda_link0')
 
 
-def write_bag(path, robot, goals):
-    """Joint 1 turns at SPEED for MOVE s, then rests; goals at t = 1 ms and MOVE + REST / 2."""
+def write_bag(path, robot, goals, goal_stamps=(0.0, 0.0)):
+    """Joint 1 turns at SPEED for MOVE s, then rests; goals sent at 1 ms and MOVE + REST / 2."""
     bag = BagRecorder(path)
     store = bag.typestore
     types = store.types
@@ -60,13 +60,13 @@ def write_bag(path, robot, goals):
                 header=stamp(store, t), joint_names=names, points=[point])
             bag.write('/storm/command', receive + 1,
                       store.serialize_cdr(command, 'trajectory_msgs/msg/JointTrajectory'))
-        for goal_time, (position, quaternion) in zip(goal_times, goals):
+        for goal_time, goal_stamp, (position, quaternion) in zip(goal_times, goal_stamps, goals):
             if abs(t - goal_time) < 0.5 / RATE:
                 pose = types['geometry_msgs/msg/Pose'](
                     position=types['geometry_msgs/msg/Point'](*position),
                     orientation=types['geometry_msgs/msg/Quaternion'](*quaternion))
-                goal = types['geometry_msgs/msg/PoseStamped'](header=stamp(store, 0.0),
-                                                              pose=pose)
+                goal = types['geometry_msgs/msg/PoseStamped'](
+                    header=stamp(store, goal_stamp), pose=pose)
                 bag.write('/goal_pose', receive + 2,
                           store.serialize_cdr(goal, 'geometry_msgs/msg/PoseStamped'))
     value = types['diagnostic_msgs/msg/KeyValue']
@@ -99,6 +99,15 @@ def test_reader_recovers_the_streams(measured, robot):
     assert record.counts['/storm/joint_states_filtered'] == (MOVE + REST) * RATE
     assert [round(g.time, 3) for g in record.goals] == [0.001, MOVE + REST / 2]
     np.testing.assert_allclose(record.latency_ms, [10.0, 20.0, 30.0])
+
+
+def test_a_goal_stamped_ahead_is_timed_at_its_stamp(robot, tmp_path):
+    # As the planner applies it: a stamp behind the clock or from another clock counts
+    # from the goal's arrival.
+    goals = [(np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))] * 2
+    write_bag(tmp_path / 'bag', robot, goals, goal_stamps=(1.8e9, MOVE + REST / 2 + 0.25))
+    record = read_cell_bag(tmp_path / 'bag', robot.joint_names)
+    assert [round(g.time, 3) for g in record.goals] == [0.001, MOVE + REST / 2 + 0.25]
 
 
 def test_segment_metrics_match_the_hand_computed_motion(measured, robot):

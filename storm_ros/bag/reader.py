@@ -1,9 +1,10 @@
 """
 Read a recorded cell bag (bag_recorder's) into arrays for the metrics and plots.
 
-Times are the messages' header stamps: sim time in the cell. A goal has no
-meaningful stamp of its own (``ros2 topic pub`` leaves it zero), so its time is
-that of the filtered joint state received just before it.
+Times are the messages' header stamps: sim time in the cell. A goal is timed
+as the planner applies it (storm_ros.mpc.goal.goal_takes_effect_at): at the
+filtered joint state received just before it (``ros2 topic pub`` leaves the
+stamp zero), or at its own stamp if that lies ahead.
 """
 
 from dataclasses import dataclass
@@ -11,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 from rosbags.highlevel import AnyReader
+from storm_ros.mpc.goal import goal_takes_effect_at
 
 STATES_TOPIC = '/storm/joint_states_filtered'
 COMMAND_TOPIC = '/storm/command'
@@ -82,7 +84,8 @@ def read_cell_bag(path: str | Path, joint_names: list[str]) -> CellRecord:
                     msg.joint_names, msg.points[0].accelerations, joint_names)))
             elif connection.topic == GOAL_TOPIC:
                 p, o = msg.pose.position, msg.pose.orientation
-                goals.append(([p.x, p.y, p.z], [o.x, o.y, o.z, o.w], msg.header.frame_id))
+                goals.append(([p.x, p.y, p.z], [o.x, o.y, o.z, o.w], msg.header.frame_id,
+                              _stamp(msg.header)))
                 goal_receipts.append(timestamp)
             elif connection.topic == DIAGNOSTICS_TOPIC:
                 latencies += _planner_latencies(msg)
@@ -91,10 +94,10 @@ def read_cell_bag(path: str | Path, joint_names: list[str]) -> CellRecord:
     state_time, position, velocity = (np.array(column) for column in zip(*states))
     receive_ns, receive_stamp = (np.array(column) for column in zip(*received))
     goal_list = []
-    for (goal_position, quaternion, frame), receipt in zip(goals, goal_receipts):
+    for (goal_position, quaternion, frame, goal_stamp), receipt in zip(goals, goal_receipts):
         before = max(np.searchsorted(receive_ns, receipt, side='right') - 1, 0)
-        goal_list.append(Goal(float(receive_stamp[before]), np.array(goal_position),
-                              np.array(quaternion), frame))
+        goal_list.append(Goal(goal_takes_effect_at(goal_stamp, float(receive_stamp[before])),
+                              np.array(goal_position), np.array(quaternion), frame))
     n = len(joint_names)
     command_time, command_acceleration = ((np.array(c) for c in zip(*commands)) if commands
                                           else (np.zeros(0), np.zeros((0, n))))

@@ -37,6 +37,9 @@ def validate_goal(position, quaternion_xyzw, frame_id: str, base_frame: str,
     return position, quaternion / norm
 
 
+CLOCK_MISMATCH = 3600.0
+"""Stamps this far (s) from a node's clock or its newest state come from another time base."""
+
 GOAL_NOW, GOAL_WAITS, GOAL_FOREIGN_STAMP = 'now', 'waits', 'foreign stamp'
 """What GoalSchedule.offer says of a goal: at once, at its stamp, at once (another time base)."""
 
@@ -56,7 +59,7 @@ class GoalSchedule:
     that goal takes effect at once.
     """
 
-    def __init__(self, max_lead: float):
+    def __init__(self, max_lead: float = CLOCK_MISMATCH):
         self.max_lead = max_lead
         self.waiting = None  # (stamp s, goal) of the goal that waits for its stamp
 
@@ -84,3 +87,14 @@ class GoalSchedule:
             return None
         self.waiting = None
         return goal
+
+
+def goal_takes_effect_at(stamp: float, newest_state: float) -> float:
+    """
+    Return the stamp (s) of the first state a goal acts on, as GoalSchedule decides.
+
+    stamp: the goal's header stamp (s); newest_state: the stamp (s) of the newest
+    joint state when the goal came. For reading recorded runs.
+    """
+    waits = GoalSchedule().offer(stamp, None, newest_state) == GOAL_WAITS
+    return stamp if waits else newest_state

@@ -39,7 +39,7 @@ from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.estimation.ball_tracker import BallTracker
 from storm_ros.mpc.delay import DelayEstimator, parse_delay
 from storm_ros.mpc.goal import (
-    GOAL_FOREIGN_STAMP, GOAL_WAITS, GoalSchedule, validate_goal)
+    CLOCK_MISMATCH, GOAL_FOREIGN_STAMP, GOAL_WAITS, GoalSchedule, validate_goal)
 from storm_ros.mpc.governor import ParticleGovernor
 from storm_ros.mpc.settings import (
     CollisionSettings, MPPISettings, PLANNER_FILE, PLANNER_NODE)
@@ -59,10 +59,6 @@ from storm_ros.robot.transforms import quaternion_error_percent
 from storm_ros.settings import load_settings, setting
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import Marker, MarkerArray
-
-
-CLOCK_MISMATCH = 3600.0
-"""State stamps this far (s) from the node's clock come from another time base."""
 
 
 @dataclass(frozen=True)
@@ -139,7 +135,7 @@ class MPPIPlannerNode(Node):
         self._lock = threading.Lock()
         self._goal = None
         self._goal_applied_at = None  # stamp (s) of the first state planned for self._goal
-        self._goals = GoalSchedule(max_lead=CLOCK_MISMATCH)
+        self._goals = GoalSchedule()
         self._last_q = None
         self._compute_times = deque(maxlen=200)
         self._unreported_times = []
