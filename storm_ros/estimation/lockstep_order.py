@@ -60,8 +60,10 @@ class LockstepOrder:
             if self.clock() - self._held_since <= self.timeout:
                 return None
             self._absent = True
-        self._held_since = self.clock()
-        return self._held.pop(0)
+        state = self._held.pop(0)
+        if self._held:  # the next one waits from now
+            self._held_since = self.clock()
+        return state
 
     def _may_pass(self) -> bool:
         if self.timeout <= 0.0 or self._absent or self._published is None:

@@ -61,7 +61,7 @@ class JointStateFilterNode(Node):
         self.filter.clear()
         self._last_output = None  # (header stamp, CDR bytes) of the last published state
         self._command = None
-        self._held = (None, 0)  # (command, segment) whose acceleration the filter holds
+        self._acceleration_from = (None, 0)  # (command, segment) the filter predicts with
         self._publish_due = Periodic()
         self._order.clear()
 
@@ -103,9 +103,10 @@ class JointStateFilterNode(Node):
         command = self._command
         if command is not None and self.filter.stamp is not None:
             segment = command.segment(self.filter.stamp)
-            if self._held[0] is not command or self._held[1] != segment:
+            used_command, used_segment = self._acceleration_from
+            if used_command is not command or used_segment != segment:
                 self.filter.set_command(command.stamp, command.acceleration[segment])
-                self._held = (command, segment)
+                self._acceleration_from = (command, segment)
         try:
             state = self.filter.update(stamp, position, velocity)
         except StampError as exc:

@@ -33,8 +33,7 @@ def matrix_to_quat_xyzw(matrix) -> np.ndarray:
     if m.shape == (3, 3):  # one matrix (a pose per plan): MuJoCo's C routine, 4 us against 140
         wxyz = np.empty(4)
         mujoco.mju_mat2Quat(wxyz, m.ravel())
-        quat = wxyz[[1, 2, 3, 0]]
-        return -quat if quat[3] < 0 else quat
+        return _with_w_non_negative(quat_wxyz_to_xyzw(wxyz))
     trace = m[..., 0, 0] + m[..., 1, 1] + m[..., 2, 2]
     # Four candidate solutions; take the numerically largest denominator per element.
     candidates = np.stack([
@@ -52,6 +51,11 @@ def matrix_to_quat_xyzw(matrix) -> np.ndarray:
     best = np.argmax(diag, axis=-1)
     quat = np.take_along_axis(candidates, best[..., None, None], axis=-2)[..., 0, :]
     quat /= np.linalg.norm(quat, axis=-1, keepdims=True)
+    return _with_w_non_negative(quat)
+
+
+def _with_w_non_negative(quat: np.ndarray) -> np.ndarray:
+    """Return (x, y, z, w) quaternions (..., 4) flipped where w < 0 (the same rotation)."""
     return np.where(quat[..., 3:] < 0, -quat, quat)
 
 
