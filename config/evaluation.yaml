@@ -120,3 +120,17 @@ ablations:
       - {label: 0.6 s paper stop 100, parameters: &paper_short {
           <<: *short_horizon, velocity_weight: 0.0, braking_delays: [10.0]}}
       - {label: 0.6 s paper stop 0, parameters: {<<: *paper_short, stop_weight: 0.0}}
+# The moving obstacle (scripts/evaluate moving; scene config/scene_moving.yaml, node
+# settings config/moving_obstacle.yaml): per speed of the box (m/s) one lockstep cell,
+# one trial per goal: reset, hold the goal while the box crosses it, then settle s of
+# sim time to be back at the goal. Tool points inside the box's path (x 0.40-0.50,
+# z 0.45-0.55 m), the gripper pointing down.
+moving_obstacle:
+  speeds: [0.1, 0.2, 0.3, 0.4, 0.5]
+  settle: 5.0
+  goals:
+    - {position: [0.45, 0.0, 0.5], orientation: [1.0, 0.0, 0.0, 0.0]}
+    - {position: [0.45, -0.1, 0.5], orientation: [1.0, 0.0, 0.0, 0.0]}
+    - {position: [0.45, 0.1, 0.5], orientation: [1.0, 0.0, 0.0, 0.0]}
+    - {position: [0.42, 0.0, 0.47], orientation: [1.0, 0.0, 0.0, 0.0]}
+    - {position: [0.48, 0.05, 0.53], orientation: [1.0, 0.0, 0.0, 0.0]}

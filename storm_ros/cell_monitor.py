@@ -9,11 +9,13 @@ it measures): rclpy's EventsExecutor, and commands and poses kept as their
 CDR bytes until asked for (clearance too is computed then). Clearance is the
 smallest signed distance between the robot's collision spheres (all links but
 the fixed base) and the scene's obstacles, evaluated at every commanded
-state.
+state (moving obstacles where they were at its stamp: their script restarts at
+each ``reset_arm``, whose reply names the sim time).
 """
 
 import atexit
 import contextlib
+import re
 import threading
 import time
 
@@ -41,6 +43,10 @@ from storm_ros.sim.scene import Scene
 from trajectory_msgs.msg import JointTrajectory
 
 
+RESET_TIME = r' at (\d+\.\d+) s$'
+"""How the torque controller's ~/reset reply ends: the sim time (s) of the reset."""
+
+
 class CellMonitor:
     """An observer and goal sender for a cell in ROS domain ``domain_id``."""
 
@@ -48,6 +54,7 @@ class CellMonitor:
         self.robot = RobotModel.load()
         self.scene = scene or Scene.load()
         self._clearance_model = Clearance(self.robot, self.scene)
+        self.motion_origin = 0.0  # sim time (s) of the last reset: moving obstacles start
         self._lock = threading.Lock()
         self._time = 0.0
         self._ee = None
@@ -217,10 +224,11 @@ class CellMonitor:
     def min_clearance_since(self, start: float) -> float:
         """Return the smallest sphere-obstacle clearance (m) of commands stamped >= start."""
         with self._lock:
-            q = [q for t, q in self._decode_commands() if t >= start]
-        if not q:
+            commands = [(t, q) for t, q in self._decode_commands() if t >= start]
+        if not commands:
             return float('inf')
-        return float(self._clearance_model.obstacles(np.array(q)).min())
+        stamps, q = (np.array(values) for values in zip(*commands))
+        return float(self._clearance_model.obstacles(q, stamps - self.motion_origin).min())
 
     def status_values(self, name_suffix: str) -> dict[str, str]:
         """Return the latest values of the diagnostic status whose name ends so ({} if none)."""
@@ -268,12 +276,14 @@ class CellMonitor:
                         for name, value in values.items()])
         return self.call(SetParameters, f'/{node}/set_parameters', request).results
 
-    def reset_arm(self) -> str:
-        """Put the simulated arm back at its initial configuration; return the reply."""
+    def reset_arm(self) -> float:
+        """Put the simulated arm back at its initial configuration; return the reset's sim time."""
         response = self.call(Trigger, '/torque_controller/reset', Trigger.Request())
-        if not response.success:
+        match = re.search(RESET_TIME, response.message)
+        if not response.success or match is None:
             raise RuntimeError(f'reset failed: {response.message}')
-        return response.message
+        self.motion_origin = float(match.group(1))
+        return self.motion_origin
 
     def subscribers(self, topic: str) -> int:
         """Return how many subscriptions match ``topic`` in the graph."""

@@ -26,13 +26,14 @@ class Clearance:
         self._moving = np.array([i for i, link in enumerate(robot.spheres.link)
                                  if link != BASE_LINK])
 
-    def obstacles(self, q) -> np.ndarray:
+    def obstacles(self, q, elapsed=0.0) -> np.ndarray:
         """
         Return the clearance (N,) m of configurations q (N, n) rad to the obstacles.
 
         Smallest over moving spheres and obstacles of (signed distance from the
         sphere centre to the obstacle - radius); negative = penetrating; +inf
-        for a scene without obstacles.
+        for a scene without obstacles. elapsed: the time (s) since the last
+        reset of each configuration, scalar or (N,), for moving obstacles.
         """
         q = torch.as_tensor(np.asarray(q, float).reshape(-1, self.robot.dof))
         if not self.scene.obstacles:
@@ -40,7 +41,9 @@ class Clearance:
         centres = self.kinematics(q, jacobian=False).sphere_centers.numpy()[:, self._moving]
         radius = self.robot.spheres.radius[self._moving]
         flat = centres.reshape(-1, 3)
-        distance = np.min([item.signed_distance(flat) for item in self.scene.obstacles], axis=0)
+        elapsed = np.repeat(np.broadcast_to(elapsed, len(q)), centres.shape[1])
+        distance = np.min([item.signed_distance(flat, elapsed) for item in self.scene.obstacles],
+                          axis=0)
         return (distance.reshape(len(q), -1) - radius).min(axis=1)
 
     def self_penetration(self, q) -> np.ndarray:

@@ -4,6 +4,7 @@
     scripts/evaluate metrics BAG      Table 2 columns per goal of a bag, CSV, plots
     scripts/evaluate reaching         Table 2 analogue and the section 5 ablations
     scripts/evaluate balance          the ball-balancing task (paper section 4.1)
+    scripts/evaluate moving           a box crossing the arm's path at several speeds
 
 ``scripts/evaluate <command> --help`` lists each one's options.
 """
@@ -15,6 +16,7 @@ COMMANDS = {
     'metrics': 'storm_ros.evaluation.metrics',
     'reaching': 'storm_ros.evaluation.reaching',
     'balance': 'storm_ros.evaluation.balance',
+    'moving': 'storm_ros.evaluation.moving',
 }
 
 

@@ -24,7 +24,6 @@ import argparse
 from dataclasses import dataclass
 from pathlib import Path
 import random
-import re
 import threading
 import time
 
@@ -139,14 +138,6 @@ class BallRecorder:
         return (np.array([t for t, _ in samples]) - start, np.array([p for _, p in samples]))
 
 
-def reset_time(reply: str) -> float:
-    """Return the sim time (s) of a reset from the torque_controller's reply."""
-    match = re.search(r' at (-?[\d.]+) s', reply)
-    if match is None:
-        raise RuntimeError(f'cannot read the reset time from {reply!r}')
-    return float(match.group(1))
-
-
 def run_episodes(domain: int, episodes: int, duration: float, log_dir: Path | None = None,
                  progress=None, startup_timeout: float = 240.0,
                  wall_per_sim_second: float = 60.0, during=None) -> list[Episode]:
@@ -167,7 +158,7 @@ def run_episodes(domain: int, episodes: int, duration: float, log_dir: Path | No
         monitor.wait_until_ready(startup_timeout, cell)
         for index in range(episodes):
             started = time.monotonic()
-            start = reset_time(monitor.reset_arm())
+            start = monitor.reset_arm()
             if during is not None:
                 during(monitor, index)
             end = start + duration

@@ -20,6 +20,11 @@ balance task's 30 Hz perception) feed a constant-velocity Kalman filter
 (storm_ros.estimation.ball_tracker); each estimate, position and velocity, goes
 to the worker. A NaN, an unknown frame or an old stamp is refused and the last
 good estimate stays; a jump past ball_gate restarts the track (a warning).
+
+Every /storm/scene_points cloud becomes the worker's distance grid; the
+diagnostics give the age of the clouds when their grid was handed over
+(``scene_age_*_ms``: the newest state's stamp minus the cloud's, sim time), the
+latency from the camera to the planner's grid.
 """
 
 from collections import deque
@@ -59,6 +64,9 @@ from storm_ros.robot.transforms import quaternion_error_percent
 from storm_ros.settings import load_settings, setting
 from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import Marker, MarkerArray
+
+SCENE_AGES = 50
+"""Scene clouds whose age (newest state stamp - cloud stamp, sim s) the diagnostics keep."""
 
 
 @dataclass(frozen=True)
@@ -140,6 +148,7 @@ class MPPIPlannerNode(Node):
         self._compute_times = deque(maxlen=200)
         self._unreported_times = []
         self._plan_stamps = deque(maxlen=200)
+        self._scene_ages = deque(maxlen=SCENE_AGES)  # newest state stamp - cloud stamp, s
         self._settings_accepted_at = {}
         self._settings_applied_at = {}
         self._clock_mismatch_told = False
@@ -337,6 +346,10 @@ class MPPIPlannerNode(Node):
                                         settings.scene_grid_upper,
                                         settings.scene_grid_resolution)
         self.worker.set_scene(grid)
+        with self._lock:
+            if self._last_state_stamp is not None:
+                self._scene_ages.append(self._last_state_stamp
+                                        - stamp_to_seconds(msg.header.stamp))
         self.reporter.count('scene clouds')
         self.reporter.log('scene grid', f'scene grid from {len(points)} points: {grid.occupied} '
                           f'occupied voxels of {grid.distances.size}, built in '
@@ -455,6 +468,7 @@ class MPPIPlannerNode(Node):
             accepted = dict(self._settings_accepted_at)
             applied = dict(self._settings_applied_at)
             q = self._last_q
+            scene_ages = np.array(self._scene_ages) * 1e3
         status = 'holding (no goal yet)' if goal is None else 'tracking goal'
         level = DiagnosticStatus.OK
         if stale:
@@ -466,6 +480,9 @@ class MPPIPlannerNode(Node):
             values['latency_median_ms'] = f'{np.median(times):.2f}'
             values['latency_p95_ms'] = f'{np.percentile(times, 95):.2f}'
         values['latencies_ms'] = ' '.join(f'{1e3 * t:.2f}' for t in unreported)
+        if len(scene_ages):
+            values['scene_age_median_ms'] = f'{np.median(scene_ages):.1f}'
+            values['scene_age_p95_ms'] = f'{np.percentile(scene_ages, 95):.1f}'
         if len(stamps) > 1 and stamps[-1] > stamps[0]:
             values['rate_hz'] = f'{(len(stamps) - 1) / (stamps[-1] - stamps[0]):.1f}'
         if plan is not None:

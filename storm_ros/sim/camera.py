@@ -8,10 +8,11 @@ along its ray; rays that miss, fall out of range or drop out at random give no
 point (NaN). It sees every geom of the model, robot included (masking the
 robot is the point-cloud filter's job).
 
-The scene is static, so its ray cast is done once (per camera pose) and
-cached; each frame casts only the rays that pass through a bounding sphere of
-a robot body, against the robot geoms, and keeps the nearer hit. The result
-equals a full cast of every ray against every geom.
+The static scene's ray cast is done once (per camera pose) and cached; each
+frame casts only the rays that pass through a bounding sphere of a moving body
+(a robot link or a moving obstacle), against the geoms of those bodies, and
+keeps the nearer hit. The result equals a full cast of every ray against every
+geom.
 """
 
 from dataclasses import dataclass
@@ -20,7 +21,10 @@ import mujoco
 import numpy as np
 from storm_ros.camera import CameraSettings
 from storm_ros.settings import setting
-from storm_ros.sim.model import ROBOT_GEOM_GROUP, SCENE_GEOM_GROUP
+from storm_ros.sim.model import MOVING_GEOM_GROUP, ROBOT_GEOM_GROUP, SCENE_GEOM_GROUP
+
+MOVING_GROUPS = (ROBOT_GEOM_GROUP, MOVING_GEOM_GROUP)
+"""The geom groups whose bodies move: cast every frame."""
 
 
 @dataclass(frozen=True)
@@ -51,9 +55,9 @@ class DepthFrame:
         return ~np.isnan(self.points[:, 0])
 
 
-def _group_mask(group: int) -> np.ndarray:
+def _group_mask(*groups: int) -> np.ndarray:
     mask = np.zeros(mujoco.mjNGROUP, np.uint8)
-    mask[group] = 1
+    mask[list(groups)] = 1
     return mask
 
 
@@ -64,17 +68,17 @@ class DepthCamera:
                  rng: np.random.Generator):
         self.model = model
         self.rng = rng
-        robot_bodies = np.unique(model.geom_bodyid[model.geom_group == ROBOT_GEOM_GROUP])
-        self._bodies = robot_bodies[robot_bodies > 0]
+        self._moving_geom = np.isin(model.geom_group, MOVING_GROUPS)
+        bodies = np.unique(model.geom_bodyid[self._moving_geom])
+        self._bodies = bodies[bodies > 0]
         self._sphere_centre, self._sphere_radius = self._body_spheres()
         self.configure(camera, noise)
 
     def _body_spheres(self) -> tuple[np.ndarray, np.ndarray]:
-        """Return robot-body bounding spheres: centres (B, 3) in the body frames, radii (B,) m."""
+        """Return moving-body bounding spheres: centres (B, 3) in the body frames, radii (B,) m."""
         model, centres, radii = self.model, [], []
         for body in self._bodies:
-            geoms = np.flatnonzero((model.geom_bodyid == body)
-                                   & (model.geom_group == ROBOT_GEOM_GROUP))
+            geoms = np.flatnonzero((model.geom_bodyid == body) & self._moving_geom)
             centre = model.geom_pos[geoms].mean(axis=0)
             centres.append(centre)
             radii.append(np.max(np.linalg.norm(model.geom_pos[geoms] - centre, axis=1)
@@ -99,17 +103,17 @@ class DepthCamera:
         """Return the number of rays (pixels) per frame."""
         return len(self._rays)
 
-    def _cast(self, data: mujoco.MjData, directions: np.ndarray, group: int):
-        """Return (geom id, distance) (N,) of rays (N, 3) from the origin against one group."""
+    def _cast(self, data: mujoco.MjData, directions: np.ndarray, groups: tuple[int, ...]):
+        """Return (geom id, distance) (N,) of rays (N, 3) from the origin against geom groups."""
         count = len(directions)
         geom, distance = np.zeros(count, np.int32), np.zeros(count)
         mujoco.mj_multiRay(self.model, data, self._origin, directions.ravel(),
-                           _group_mask(group), True, -1, geom, distance, None, count,
+                           _group_mask(*groups), True, -1, geom, distance, None, count,
                            self._cutoff)
         return geom, distance
 
-    def _robot_rays(self, data: mujoco.MjData) -> np.ndarray:
-        """Return the indices of the rays that pass through a robot body's bounding sphere."""
+    def _moving_rays(self, data: mujoco.MjData) -> np.ndarray:
+        """Return the indices of the rays that pass through a moving body's bounding sphere."""
         rotation = data.xmat[self._bodies].reshape(-1, 3, 3)
         centres = data.xpos[self._bodies] + np.einsum('bij,bj->bi', rotation, self._sphere_centre)
         offset = centres - self._origin
@@ -122,12 +126,12 @@ class DepthCamera:
     def render(self, data: mujoco.MjData) -> DepthFrame:
         """Cast every ray against the current state of ``data``; return the frame."""
         if self._scene is None:
-            self._scene = self._cast(data, self._directions, SCENE_GEOM_GROUP)
+            self._scene = self._cast(data, self._directions, (SCENE_GEOM_GROUP,))
         geom, distance = self._scene[0].copy(), self._scene[1].copy()
-        rays = self._robot_rays(data)
-        robot_geom, robot_distance = self._cast(data, self._directions[rays], ROBOT_GEOM_GROUP)
-        nearer = (robot_geom >= 0) & ((geom[rays] < 0) | (robot_distance < distance[rays]))
-        geom[rays[nearer]], distance[rays[nearer]] = robot_geom[nearer], robot_distance[nearer]
+        rays = self._moving_rays(data)
+        moving_geom, moving_distance = self._cast(data, self._directions[rays], MOVING_GROUPS)
+        nearer = (moving_geom >= 0) & ((geom[rays] < 0) | (moving_distance < distance[rays]))
+        geom[rays[nearer]], distance[rays[nearer]] = moving_geom[nearer], moving_distance[nearer]
         distance += self.noise.range_noise * self.rng.standard_normal(self.ray_count)
         depth = distance * self._rays[:, 2]
         valid = ((geom >= 0) & (depth >= self.camera.min_range)

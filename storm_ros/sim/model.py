@@ -20,6 +20,10 @@ construction and are excluded:
 Every other pair that touches (e.g. link5 / hand, 8 %, only for joint 6 below
 0.75 rad: the hand folded onto the forearm) is a real self-collision and is kept.
 
+A moving obstacle is a mocap body of its own name at the origin, its geom at
+the obstacle's resting pose in MOVING_GEOM_GROUP; the simulator moves the body
+(Simulator.step). It pushes the arm as an infinitely heavy body would.
+
 A scene with a tray and a ball (balancing task) adds a ``tray`` body fixed to
 panda_hand_tcp at the tray frame (its box below the frame's z = 0 surface) and
 a free ``ball`` body after the arm, so the arm's joints stay the first n of
@@ -37,15 +41,16 @@ from storm_ros.robot.transforms import quat_xyzw_to_wxyz
 from storm_ros.sim.scene import Primitive, Scene
 
 PHYSICS_TIMESTEP = 0.001
-ROBOT_GEOM_GROUP, SCENE_GEOM_GROUP, TASK_GEOM_GROUP = 0, 2, 3
-"""MuJoCo geom groups: the URDF's collision geoms stay in group 0, scene objects go to 2,
-the tray and the ball to 3."""
+ROBOT_GEOM_GROUP, SCENE_GEOM_GROUP, TASK_GEOM_GROUP, MOVING_GEOM_GROUP = 0, 2, 3, 4
+"""MuJoCo geom groups: the URDF's collision geoms stay in group 0, static scene objects go
+to 2, the tray and the ball to 3, moving obstacles to 4."""
 TRAY_BODY, BALL_BODY = 'tray', 'ball'
 TRAY_LINK = 'panda_hand_tcp'
 """The body that holds the tray (the end-effector frame of config/robot.yaml)."""
 _TASK_CONTACT_BIT = 2
 SELF_CONTACT_EXCLUDES = (('panda_link0', 'panda_link1'), ('panda_link5', 'panda_link7'))
 SCENE_RGBA = {'table': (0.6, 0.5, 0.4, 1.0), 'obstacle': (0.2, 0.5, 0.8, 1.0),
+              'moving': (0.9, 0.7, 0.1, 1.0),
               'tray': (0.8, 0.8, 0.8, 1.0), 'ball': (0.9, 0.3, 0.1, 1.0)}
 
 _GEOM_TYPES = {'box': mujoco.mjtGeom.mjGEOM_BOX, 'sphere': mujoco.mjtGeom.mjGEOM_SPHERE,
@@ -80,10 +85,13 @@ def build_model(robot: RobotModel, scene: Scene, rotor_inertia) -> mujoco.MjMode
     for first, second in SELF_CONTACT_EXCLUDES:
         spec.add_exclude(bodyname1=first, bodyname2=second)
     for item in scene.objects:
-        kind = 'table' if item is scene.table else 'obstacle'
-        spec.worldbody.add_geom(name=item.name, type=_GEOM_TYPES[item.shape],
-                                size=mujoco_size(item), pos=item.position, group=SCENE_GEOM_GROUP,
-                                quat=quat_xyzw_to_wxyz(item.orientation), rgba=SCENE_RGBA[kind])
+        kind = 'table' if item is scene.table else 'moving' if item.moving else 'obstacle'
+        parent = spec.worldbody.add_body(name=item.name, mocap=True) if item.moving else (
+            spec.worldbody)
+        parent.add_geom(name=item.name, type=_GEOM_TYPES[item.shape], size=mujoco_size(item),
+                        pos=item.position, quat=quat_xyzw_to_wxyz(item.orientation),
+                        group=MOVING_GEOM_GROUP if item.moving else SCENE_GEOM_GROUP,
+                        rgba=SCENE_RGBA[kind])
     if scene.tray is not None:
         _add_tray_and_ball(spec, scene)
     model = spec.compile()

@@ -3,12 +3,21 @@ The simulated cell's geometry: a table, obstacle primitives, optionally a tray a
 
 Read from a scene file (default config/scene.yaml, format described there;
 config/scene_balance.yaml adds the tray held by the hand and the ball of the
-balancing task). Everything is in the base frame panda_link0, metres,
-quaternions (x, y, z, w), except the tray, which is fixed to the end effector.
+balancing task; config/scene_moving.yaml a box that slides across the arm's
+path). Everything is in the base frame panda_link0, metres, quaternions (x, y,
+z, w), except the tray, which is fixed to the end effector.
 ``Scene.signed_distance`` gives ground truth for tests and evaluations.
+
+A moving obstacle slides in a straight line from its position to
+``motion_end`` at ``speed``, starting ``motion_start`` s after each reset of
+the simulation (start-up included), and rests before and after. Its motion is a function of the
+*elapsed* time since that reset, so every trial of an experiment sees the same
+crossing.
 """
 
-from dataclasses import dataclass
+import dataclasses
+from dataclasses import dataclass, field
+import math
 from pathlib import Path
 
 import numpy as np
@@ -28,6 +37,8 @@ class Primitive:
     position (3,) m; orientation (4,) quaternion (x, y, z, w), unit norm; size
     full extents (m): box (x, y, z), sphere (radius,), cylinder (radius, height)
     along its z axis, plane (x, y) with 0 meaning infinite, solid below its z = 0.
+    A moving obstacle has a velocity (3,) m/s, non-zero during ``motion_duration``
+    s from ``motion_start`` s after a reset; ``position`` is where it rests until then.
     """
 
     name: str
@@ -35,6 +46,20 @@ class Primitive:
     position: np.ndarray
     orientation: np.ndarray
     size: np.ndarray
+    velocity: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    motion_start: float = 0.0
+    motion_duration: float = 0.0
+
+    @property
+    def moving(self) -> bool:
+        """Whether the shape ever moves."""
+        return bool(self.motion_duration > 0 and np.any(self.velocity))
+
+    def displacement(self, elapsed) -> np.ndarray:
+        """Return the offset (..., 3) m from ``position`` at times (...) s since a reset."""
+        moved = np.clip(np.asarray(elapsed, float) - self.motion_start, 0.0,
+                        self.motion_duration)
+        return moved[..., None] * self.velocity
 
     @property
     def rotation(self) -> np.ndarray:
@@ -45,8 +70,16 @@ class Primitive:
         """Express points (N, 3) in panda_link0 in the shape frame, (N, 3) m."""
         return (np.asarray(points, float) - self.position) @ self.rotation
 
-    def signed_distance(self, points) -> np.ndarray:
-        """Return the signed distance (N,) m of points (N, 3) in panda_link0; < 0 inside."""
+    def signed_distance(self, points, elapsed=0.0) -> np.ndarray:
+        """
+        Return the signed distance (N,) m of points (N, 3) in panda_link0; < 0 inside.
+
+        elapsed: time (s) since the last reset, one for all points or (N,), for
+        a moving shape.
+        """
+        points = np.asarray(points, float)
+        if self.moving:
+            points = points - self.displacement(np.broadcast_to(elapsed, points.shape[:1]))
         p = self.to_local(points)
         if self.shape == 'sphere':
             return np.linalg.norm(p, axis=1) - self.size[0]
@@ -130,9 +163,18 @@ class Scene:
         """Return the table followed by the obstacles."""
         return (self.table, *self.obstacles)
 
-    def signed_distance(self, points) -> np.ndarray:
-        """Return the distance (N,) m of points (N, 3) in panda_link0 to the nearest object."""
-        return np.min([item.signed_distance(points) for item in self.objects], axis=0)
+    @property
+    def moving_obstacles(self) -> tuple[Primitive, ...]:
+        """Return the obstacles that move."""
+        return tuple(item for item in self.obstacles if item.moving)
+
+    def signed_distance(self, points, elapsed=0.0) -> np.ndarray:
+        """
+        Return the distance (N,) m of points (N, 3) in panda_link0 to the nearest object.
+
+        elapsed: time (s) since the last reset, scalar or (N,) (moving obstacles).
+        """
+        return np.min([item.signed_distance(points, elapsed) for item in self.objects], axis=0)
 
     @classmethod
     def load(cls, path: str | Path | None = None) -> 'Scene':
@@ -143,6 +185,8 @@ class Scene:
             content = _read_scene_file(path)
             table = _primitive(content['table'])
             obstacles = tuple(_primitive(item) for item in content.get('obstacles') or ())
+            obstacles += tuple(_moving_primitive(item)
+                               for item in content.get('moving_obstacles') or ())
             tray = _tray(content['tray']) if 'tray' in content else None
             ball = _ball(content['ball'], tray) if 'ball' in content else None
         except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError) as exc:
@@ -210,3 +254,19 @@ def _primitive(entry: dict) -> Primitive:
         raise ValueError(f'{entry["name"]}: non-finite pose or size')
     orientation = orientation / np.linalg.norm(orientation)
     return Primitive(str(entry['name']), shape, position, orientation, size)
+
+
+def _moving_primitive(entry: dict) -> Primitive:
+    primitive = _primitive(entry)
+    end = np.array(entry['motion_end'], float)
+    speed, start = float(entry['speed']), float(entry['motion_start'])
+    path = end - primitive.position if end.shape == (3,) else np.zeros(3)
+    length = float(np.linalg.norm(path))
+    if not (np.all(np.isfinite(path)) and length > 0 and math.isfinite(speed) and speed > 0
+            and math.isfinite(start) and start >= 0):
+        raise ValueError(f'{primitive.name}: a moving obstacle needs motion_end (3 values) away '
+                         'from its position, a speed > 0 and motion_start >= 0')
+    if primitive.shape == 'plane':
+        raise ValueError(f'{primitive.name}: a plane cannot move')
+    return dataclasses.replace(primitive, velocity=path * (speed / length), motion_start=start,
+                               motion_duration=length / speed)

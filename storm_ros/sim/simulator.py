@@ -13,6 +13,10 @@ ball at rest at a random offset on the tray (Ball.initial_offset), and
 ``measure_ball`` stands in for the paper's blob tracker (true centre plus
 Gaussian noise, base frame). Contacts of the tray and the ball are not robot
 contacts.
+
+Moving obstacles (Scene.moving_obstacles) follow their script in the time
+elapsed since the last reset (``motion_origin``); their contacts with the arm
+count as obstacle contacts.
 """
 
 from dataclasses import dataclass
@@ -22,7 +26,7 @@ import numpy as np
 from storm_ros.robot.model import RobotModel
 from storm_ros.settings import setting
 from storm_ros.sim.model import (
-    BALL_BODY, build_model, PHYSICS_TIMESTEP, TASK_GEOM_GROUP, TRAY_BODY)
+    BALL_BODY, build_model, MOVING_GEOM_GROUP, PHYSICS_TIMESTEP, TASK_GEOM_GROUP, TRAY_BODY)
 from storm_ros.sim.scene import Scene
 
 
@@ -94,7 +98,10 @@ class Simulator:
         self.data = mujoco.MjData(self.model)
         self.rng = np.random.default_rng(settings.noise_seed)
         self._task_geom = self.model.geom_group == TASK_GEOM_GROUP
-        self._robot_geom = (self.model.geom_bodyid > 0) & ~self._task_geom
+        self._robot_geom = ((self.model.geom_bodyid > 0) & ~self._task_geom
+                            & (self.model.geom_group != MOVING_GEOM_GROUP))
+        self._movers = [(self.model.body_mocapid[self.model.body(item.name).id], item)
+                        for item in scene.moving_obstacles]
         self._mass = np.zeros((self.model.nv, self.model.nv))
         self._arm = slice(0, robot.dof)
         if scene.tray is not None:
@@ -152,7 +159,15 @@ class Simulator:
         self.torque = np.zeros(self.robot.dof)
         if steps is not None:
             self.steps = steps
+        self.motion_origin = self.time
+        self._move_obstacles()
         mujoco.mj_step1(self.model, self.data)
+
+    def _move_obstacles(self) -> None:
+        """Put the moving obstacles where their script has them at the current time."""
+        elapsed = self.time - self.motion_origin
+        for mocap, item in self._movers:
+            self.data.mocap_pos[mocap] = item.displacement(elapsed)
 
     def mass_matrix(self) -> np.ndarray:
         """Return the joint-space inertia M(q) (n, n) kg m^2 of the current state, rotors incl."""
@@ -169,6 +184,8 @@ class Simulator:
         self.data.ctrl[:] = self.torque
         mujoco.mj_step2(self.model, self.data)
         self.steps += 1
+        if self._movers:
+            self._move_obstacles()
         mujoco.mj_step1(self.model, self.data)
 
     def measure(self) -> tuple[np.ndarray, np.ndarray]:
