@@ -120,6 +120,19 @@ ablations:
       - {label: 0.6 s paper stop 100, parameters: &paper_short {
           <<: *short_horizon, velocity_weight: 0.0, braking_delays: [10.0]}}
       - {label: 0.6 s paper stop 0, parameters: {<<: *paper_short, stop_weight: 0.0}}
+  # Issue 17's emulated planner latency (the torque_controller's lockstep_latency) on
+  # the Table 2 poses, the planner's delay compensation on (auto) and off.
+  latency:
+    goals: hard_poses
+    rows:
+      - {label: 0 ms, parameters: {}}
+      - {label: 0 ms off, parameters: {delay_compensation: 'off'}}
+      - {label: 60 ms, torque_controller: {lockstep_latency: 0.06}}
+      - {label: 60 ms off, parameters: {delay_compensation: 'off'},
+         torque_controller: {lockstep_latency: 0.06}}
+      - {label: 120 ms, torque_controller: {lockstep_latency: 0.12}}
+      - {label: 120 ms off, parameters: {delay_compensation: 'off'},
+         torque_controller: {lockstep_latency: 0.12}}
 # The moving obstacle (scripts/evaluate moving; scene config/scene_moving.yaml, node
 # settings config/moving_obstacle.yaml): per speed of the box (m/s) one lockstep cell,
 # one trial per goal: reset, hold the goal while the box crosses it, then settle s of

@@ -1,5 +1,6 @@
-"""Synthetic clouds for the point-cloud filter tests: planes, the arm surface, camera frame."""
+"""Synthetic clouds for the point-cloud filter tests, and the camera's reference ray cast."""
 
+import mujoco
 import numpy as np
 from storm_ros.camera import load_camera_settings
 from storm_ros.perception.robot_body import RobotBody
@@ -31,3 +32,19 @@ def synthetic_frame(robot, q, spacing: float) -> np.ndarray:
     return to_camera(np.concatenate([
         plane(0.0, spacing, half=0.4, centre=(0.4, 0.0)), arm,
         plane(BOX_TOP[2], spacing, half=0.05, centre=BOX_TOP[:2])]))
+
+
+def assert_frame_is_a_full_cast(sim, frame) -> None:
+    """Assert a noise-free DepthFrame equals one cast of every ray against every geom of sim."""
+    settings = load_camera_settings()
+    pose = settings.camera_to_base()
+    rays = settings.ray_directions().reshape(-1, 3)
+    directions = np.ascontiguousarray(rays @ pose[:3, :3].T)
+    count = len(rays)
+    geom, distance = np.zeros(count, np.int32), np.zeros(count)
+    mujoco.mj_multiRay(sim.model, sim.data, pose[:3, 3].copy(), directions.ravel(), None,
+                       True, -1, geom, distance, None, count, 10.0)
+    depth = distance * rays[:, 2]
+    seen = (geom >= 0) & (depth >= settings.min_range) & (depth <= settings.max_range)
+    np.testing.assert_array_equal(frame.geom, np.where(seen, geom, -1))
+    np.testing.assert_allclose(frame.points[seen], rays[seen] * distance[seen, None], atol=1e-6)

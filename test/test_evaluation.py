@@ -8,7 +8,10 @@ from ros_harness import fresh_domain_id
 from storm_ros.data import load_yaml
 from storm_ros.evaluation import reaching
 from storm_ros.mpc.settings import CollisionSettings, MPPISettings
+from storm_ros.nodes.mppi_planner import PlannerNodeSettings
+from storm_ros.nodes.torque_controller import TorqueControllerSettings
 from storm_ros.settings import updated
+from storm_ros.sim.cell import file_settings
 
 PLOTS = ('ee_error.png', 'joint_positions.png', 'joint_velocities.png', 'planner_latency.png')
 
@@ -43,13 +46,18 @@ def test_reduced_evaluation_measures_every_trial_from_the_bag(tmp_path):
     assert 'Table 2 analogue' in (out / 'results.md').read_text()
 
 
-def test_every_ablation_row_sets_valid_planner_parameters():
+def test_every_ablation_row_sets_valid_planner_and_simulator_parameters():
     # A refused parameter would stop scripts/evaluate at that row, perhaps an hour in.
     config = load_yaml(reaching.CONFIG)
     trials = reaching.plan_trials(config, None, list(config['ablations']), None)
-    settings = [MPPISettings.defaults(), CollisionSettings.defaults()]
-    names = [{field.name for field in dataclasses.fields(s)} for s in settings]
+    planner = [MPPISettings.defaults(), CollisionSettings.defaults(),
+               PlannerNodeSettings.defaults()]
+    simulator = [file_settings(TorqueControllerSettings)]
     for trial in trials:
-        assert set(trial.parameters) <= names[0] | names[1], trial
-        for defaults, fields in zip(settings, names):
-            updated(defaults, {k: v for k, v in trial.parameters.items() if k in fields})
+        for groups, parameters in ((planner, trial.parameters),
+                                   (simulator, trial.simulator_parameters)):
+            names = [{field.name for field in dataclasses.fields(s)} for s in groups]
+            assert set(parameters) <= set().union(*names), trial
+            for defaults, fields in zip(groups, names):
+                updated(defaults, {k: v for k, v in parameters.items() if k in fields})
+    assert any(trial.simulator_parameters for trial in trials), 'the latency rows'

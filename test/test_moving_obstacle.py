@@ -2,7 +2,7 @@
 
 import dataclasses
 
-import mujoco
+from clouds import assert_frame_is_a_full_cast
 import numpy as np
 import pytest
 from storm_ros.camera import load_camera_settings
@@ -96,23 +96,14 @@ def test_the_simulated_box_follows_its_script_from_each_reset_and_pushes_the_arm
 def test_the_camera_sees_the_box_where_a_full_cast_does(sim):
     noise = dataclasses.replace(file_settings(DepthNoiseSettings, 'depth.'), range_noise=0.0,
                                 dropout=0.0)
-    settings = load_camera_settings()
-    camera = DepthCamera(sim.model, settings, noise, np.random.default_rng(3))
-    pose = settings.camera_to_base()
-    rays = settings.ray_directions().reshape(-1, 3)
-    directions = np.ascontiguousarray(rays @ pose[:3, :3].T)
-    count, box = len(rays), sim.model.geom('sweeper').id
+    camera = DepthCamera(sim.model, load_camera_settings(), noise, np.random.default_rng(3))
+    box = sim.model.geom('sweeper').id
     seen = []
     for elapsed in (0.0, 1.0, 2.0):
         while sim.time < elapsed - 1e-9:
             sim.step(sim.bias())
         frame = camera.render(sim.data)
-        geom, distance = np.zeros(count, np.int32), np.zeros(count)
-        mujoco.mj_multiRay(sim.model, sim.data, pose[:3, 3].copy(), directions.ravel(), None,
-                           True, -1, geom, distance, None, count, 10.0)
-        depth = distance * rays[:, 2]
-        hit = (geom >= 0) & (depth >= settings.min_range) & (depth <= settings.max_range)
-        np.testing.assert_array_equal(frame.geom, np.where(hit, geom, -1))
+        assert_frame_is_a_full_cast(sim, frame)
         seen.append(frame.valid & (frame.geom == box))
     assert all(mask.sum() > 50 for mask in seen)
     assert not np.array_equal(seen[0], seen[2]), 'the box moved in the image'

@@ -79,18 +79,20 @@ def test_stop_cost():
     assert cost[0, :-1].abs().max().item() == 0.0
 
 
-def test_joint_limit_cost():
+def test_joint_limit_cost_is_in_units_of_the_soft_band():
     lower, upper = torch.tensor([-1.0, 0.0]), torch.tensor([1.0, 2.0])
     position = soft_bounds(lower, upper, 0.1)
     assert torch.allclose(position[0], torch.tensor([-0.8, 0.2]))
-    velocity = soft_bounds(-torch.tensor([2.0, 2.0]), torch.tensor([2.0, 2.0]), 0.1)
-    q = torch.tensor([[[0.0, 1.0], [0.9, 1.0], [0.0, 0.1]]])
+    velocity = torch.tensor([2.0, 2.0])
+    q = torch.tensor([[[0.0, 1.0], [0.9, 1.0], [0.0, 0.1], [1.0, 1.0], [0.9, 0.1]]])
     qd = torch.zeros_like(q)
     qd[0, 0, 1] = 1.7
-    cost = joint_limit_cost(q, qd, position, velocity)
-    assert cost[0].tolist() == pytest.approx([(1.7 - 1.6) ** 2, 0.1 ** 2, 0.1 ** 2])
+    cost = joint_limit_cost(q, qd, lower, upper, velocity, 0.1)
+    # bands: 0.2 rad (positions), 0.4 rad/s (velocities); 1 at the hard limit; the
+    # 2-norm over the joints
+    assert cost[0].tolist() == pytest.approx([0.1 / 0.4, 0.5, 0.5, 1.0, 0.5 * 2 ** 0.5])
     inside = joint_limit_cost(torch.zeros(1, 1, 2) + torch.tensor([0.0, 1.0]),
-                              torch.zeros(1, 1, 2), position, velocity)
+                              torch.zeros(1, 1, 2), lower, upper, velocity, 0.1)
     assert inside.item() == 0.0
 
 

@@ -2,6 +2,7 @@
 
 import dataclasses
 
+from clouds import assert_frame_is_a_full_cast
 import mujoco
 import numpy as np
 import pytest
@@ -177,23 +178,10 @@ def test_camera_dropout(sim):
 
 def test_cached_scene_and_robot_rays_equal_a_full_cast(robot, sim):
     camera = camera_with(sim, range_noise=0.0, dropout=0.0)
-    settings = load_camera_settings()
-    pose = settings.camera_to_base()
-    rays = settings.ray_directions().reshape(-1, 3)
-    directions = np.ascontiguousarray(rays @ pose[:3, :3].T)
-    count = len(rays)
     rng = np.random.default_rng(7)
     for q in [robot.ready] + list(rng.uniform(robot.limits.lower, robot.limits.upper, (5, 7))):
         sim.reset(q)
-        frame = camera.render(sim.data)
-        geom, distance = np.zeros(count, np.int32), np.zeros(count)
-        mujoco.mj_multiRay(sim.model, sim.data, pose[:3, 3].copy(), directions.ravel(), None,
-                           True, -1, geom, distance, None, count, 10.0)
-        depth = distance * rays[:, 2]
-        seen = (geom >= 0) & (depth >= settings.min_range) & (depth <= settings.max_range)
-        np.testing.assert_array_equal(frame.geom, np.where(seen, geom, -1))
-        np.testing.assert_allclose(frame.points[seen], rays[seen] * distance[seen, None],
-                                   atol=1e-6)
+        assert_frame_is_a_full_cast(sim, camera.render(sim.data))
 
 
 def test_realtime_pacer_keeps_sim_time_on_the_wall_clock():

@@ -2,7 +2,8 @@
 ``scripts/evaluate reaching``: paper Table 2 and the section 5 ablations in the cell.
 
 One lockstep cell (the four nodes and a bag_recorder) runs every trial: set the
-row's planner parameters live (``ros2 param set``), reset the arm to the ready
+row's planner parameters live (``ros2 param set``; a row's ``torque_controller``
+ones too, e.g. the emulated latency), reset the arm to the ready
 pose, send the goal, wait ``trial_duration`` s of sim time. Afterwards the bag
 is read back and every trial measured by storm_ros.bag.metrics. The
 experiments (goal sets, ablation rows, the paper's printed row) are
@@ -33,6 +34,7 @@ from storm_ros.data import load_yaml
 from storm_ros.evaluation.metrics import read_for_metrics
 from storm_ros.mpc.settings import MPPISettings, PLANNER_FILE, PLANNER_NODE
 from storm_ros.settings import parameter_file_values
+from storm_ros.sim.cell import NODE_NAME as SIMULATOR_NODE, PARAMETER_FILE as SIMULATOR_FILE
 from tqdm import tqdm
 import yaml
 
@@ -47,7 +49,7 @@ ABLATION_COLUMNS = ['position_error_mm', 'quaternion_error_pct', 'jerk_rad_s3',
 
 @dataclass(frozen=True)
 class Trial:
-    """One goal from the ready pose with one row's planner parameters."""
+    """One goal from the ready pose with one row's planner (and simulator) parameters."""
 
     experiment: str
     row: str
@@ -55,6 +57,7 @@ class Trial:
     position: tuple
     orientation: tuple
     parameters: dict
+    simulator_parameters: dict = dataclasses.field(default_factory=dict)
 
 
 def goal_set(config: dict, name: str, poses: int | None) -> list[tuple[int, dict]]:
@@ -70,15 +73,16 @@ def goal_set(config: dict, name: str, poses: int | None) -> list[tuple[int, dict
 def plan_trials(config: dict, poses: int | None, experiments: list[str],
                 max_rows: int | None) -> list[Trial]:
     """Table 2 (planner defaults) if asked for, then each ablation's rows."""
-    def trials(experiment, row, goals, parameters):
+    def trials(experiment, row, goals, parameters, simulator=None):
         return [Trial(experiment, row, i, tuple(g['position']), tuple(g['orientation']),
-                      parameters) for i, g in goal_set(config, goals, poses)]
+                      parameters, simulator or {}) for i, g in goal_set(config, goals, poses)]
     plan = trials(TABLE2, 'defaults', 'hard_poses', {}) if TABLE2 in experiments else []
     for name in [e for e in experiments if e != TABLE2]:
         ablation = config['ablations'][name]
         for row in ablation['rows'][:max_rows]:
             plan += trials(name, row['label'], ablation['goals'],
-                           {**ablation.get('common', {}), **row['parameters']})
+                           {**ablation.get('common', {}), **row.get('parameters', {})},
+                           row.get(SIMULATOR_NODE))
     return plan
 
 
@@ -90,21 +94,29 @@ class CellSession:
         self.cell = Cell(domain, lockstep=True, log_dir=folder / 'logs', bag=self.bag,
                          parameters={'bag_recorder': {'topics': topics}})
         self.monitor = CellMonitor(domain)
-        self.defaults = parameter_file_values(PLANNER_FILE, PLANNER_NODE)
-        self._current: dict = {}
+        self.defaults = {PLANNER_NODE: parameter_file_values(PLANNER_FILE, PLANNER_NODE),
+                         SIMULATOR_NODE: parameter_file_values(SIMULATOR_FILE, SIMULATOR_NODE)}
+        self._current: dict[str, dict] = {node: {} for node in self.defaults}
 
     def start(self) -> None:
         self.monitor.wait_until_ready(timeout=300.0, cell=self.cell)
 
+    def _set(self, node: str, parameters: dict) -> None:
+        """Give ``node`` these parameters, and its defaults back for those set before."""
+        defaults, current = self.defaults[node], self._current[node]
+        wanted = {**{k: defaults[k] for k in current}, **parameters}
+        changes = {k: v for k, v in wanted.items() if current.get(k, defaults[k]) != v}
+        if changes:
+            for name, result in zip(changes, self.monitor.set_parameters(node, changes)):
+                if not result.successful:
+                    raise RuntimeError(f'{node} {name} = {changes[name]!r} refused: '
+                                       f'{result.reason}')
+            current.update(changes)
+
     def run(self, trial: Trial, duration: float) -> float:
         """Run one trial; return the sim time it ended at."""
-        wanted = {**{k: self.defaults[k] for k in self._current}, **trial.parameters}
-        changes = {k: v for k, v in wanted.items() if self._current.get(k, self.defaults[k]) != v}
-        if changes:
-            for name, result in zip(changes, self.monitor.set_parameters(PLANNER_NODE, changes)):
-                if not result.successful:
-                    raise RuntimeError(f'{name} = {changes[name]!r} refused: {result.reason}')
-            self._current.update(changes)
+        self._set(PLANNER_NODE, trial.parameters)
+        self._set(SIMULATOR_NODE, trial.simulator_parameters)
         self.monitor.reset_arm()
         self.monitor.send_goal(trial.position, trial.orientation)
         end = self.monitor.sim_time() + duration
@@ -220,7 +232,8 @@ def save_run(out: Path, trials: list[Trial], ends: list[float]) -> None:
 def load_run(out: Path) -> tuple[list[Trial], list[float]]:
     runs = yaml.safe_load((out / 'trials.yaml').read_text())
     trials = [Trial(r['experiment'], r['row'], r['goal_index'], tuple(r['position']),
-                    tuple(r['orientation']), r['parameters']) for r in runs]
+                    tuple(r['orientation']), r['parameters'], r.get('simulator_parameters', {}))
+              for r in runs]
     return trials, [r['end'] for r in runs]
 
 

@@ -82,7 +82,8 @@ class MPPISettings:
                                      'paper Eq 7; 0 reproduces it)', 0.0, 1e6)
     joint_limit_weight: float = setting('alpha_j weight of the joint-limit cost', 0.0, 1e6)
     joint_limit_margin: float = setting('k_jl: soft limits shrink the range by this share '
-                                        'at each end', 0.0, 0.45)
+                                        'at each end (the cost is 1 at the hard limit)',
+                                        0.01, 0.45)
     manipulability_weight: float = setting('alpha_m weight of the manipulability cost',
                                            0.0, 1e6)
     manipulability_threshold: float = setting('k_m: manipulability below which it is '

@@ -9,7 +9,9 @@ every control tick /clock, the depth camera on /camera/depth/points (organised
 PointCloud2 in the camera optical frame, NaN where no return; not rendered
 while nobody subscribes), and /diagnostics (the simulator's status, and the
 node's own, which names /storm/command once it falls silent). Service
-~/reset (std_srvs/Trigger) puts the arm back at ``sim.initial_configuration``.
+~/reset (std_srvs/Trigger) puts the arm back at ``sim.initial_configuration``
+and restarts the script of the scene's moving obstacles; its reply ends with
+the reset's sim time (storm_ros.cell_monitor.RESET_TIME).
 With a ball in the scene (balancing task) it also publishes, at ``ball_rate``
 of sim time, /ball/position (geometry_msgs/PointStamped in the base frame, with
 ``sim.ball_position_noise``: the paper's blob tracker) and /ball/ground_truth

@@ -10,9 +10,9 @@ z, w), except the tray, which is fixed to the end effector.
 
 A moving obstacle slides in a straight line from its position to
 ``motion_end`` at ``speed``, starting ``motion_start`` s after each reset of
-the simulation (start-up included), and rests before and after. Its motion is a function of the
-*elapsed* time since that reset, so every trial of an experiment sees the same
-crossing.
+the simulation (start-up included), and rests before and after. Its motion is
+a function of the time elapsed since that reset, so every trial of an
+experiment sees the same crossing.
 """
 
 import dataclasses

@@ -1,10 +1,16 @@
 """
-Joint-limit cost (paper Eq 3) on positions and velocities.
+Joint-limit cost (paper Eq 3) on positions and velocities, in units of the soft band.
 
 Soft bounds shrink the range by k_jl of its width at both ends,
     lo' = lo + k_jl (hi - lo),  hi' = hi - k_jl (hi - lo),
-and the cost is the squared violation summed over joints (zero inside), for
-positions and for velocities (range [-v_max, v_max]).
+and the cost is the 2-norm over the joints of the violation (zero inside),
+the paper's ||theta - theta_hat||, for positions and for velocities (range
+[-v_max, v_max]). Each joint's violation is measured in units of its band,
+k_jl (hi - lo), so the cost is 1 with one joint at its hard limit, as the
+self-collision term is 1 at contact: a weight means the same for every joint,
+and the paper's weights give the paper's Table 4 (docs/results.md). The
+squared violation in radians, this term before, cost a joint 0.1 rad into its
+band 0.01 of the weight, and weight 1000 hardly kept joints out of the band.
 """
 
 import torch
@@ -16,12 +22,22 @@ def soft_bounds(lower, upper, margin: float):
     return lower + shrink, upper - shrink
 
 
-def bound_violation(x: torch.Tensor, lower: torch.Tensor, upper: torch.Tensor) -> torch.Tensor:
-    """Return sum_j (squared distance outside [lower, upper]) of x (..., n) as (...)."""
-    return (torch.relu(lower - x) + torch.relu(x - upper)).square().sum(-1)
+def band_violation(x: torch.Tensor, lower: torch.Tensor, upper: torch.Tensor,
+                   margin: float) -> torch.Tensor:
+    """Return the 2-norm over j of (x (..., n) outside the soft bounds / band_j) as (...)."""
+    soft_lower, soft_upper = soft_bounds(lower, upper, margin)
+    band = margin * (upper - lower)
+    return torch.linalg.vector_norm(
+        (torch.relu(soft_lower - x) + torch.relu(x - soft_upper)) / band, dim=-1)
 
 
-def joint_limit_cost(q: torch.Tensor, qd: torch.Tensor, position_bounds,
-                     velocity_bounds) -> torch.Tensor:
-    """Return the joint-limit cost (K, H) of q, qd (K, H, n) against soft bounds."""
-    return bound_violation(q, *position_bounds) + bound_violation(qd, *velocity_bounds)
+def joint_limit_cost(q: torch.Tensor, qd: torch.Tensor, lower: torch.Tensor, upper: torch.Tensor,
+                     velocity: torch.Tensor, margin: float) -> torch.Tensor:
+    """
+    Return the joint-limit cost (K, H) of q (rad), qd (rad/s) (K, H, n).
+
+    lower, upper (n,) rad and velocity (n,) rad/s are the hard limits; margin
+    is k_jl (> 0).
+    """
+    return band_violation(q, lower, upper, margin) + band_violation(qd, -velocity, velocity,
+                                                                    margin)

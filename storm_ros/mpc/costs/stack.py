@@ -15,7 +15,7 @@ from typing import Callable
 
 from storm_ros.mpc.costs.ball import BallCost
 from storm_ros.mpc.costs.collision_steps import CheckedRollout, CollisionSteps
-from storm_ros.mpc.costs.joint_limits import joint_limit_cost, soft_bounds
+from storm_ros.mpc.costs.joint_limits import joint_limit_cost
 from storm_ros.mpc.costs.manipulability import manipulability_cost
 from storm_ros.mpc.costs.pose import PoseCost
 from storm_ros.mpc.costs.stop import stop_cost
@@ -81,10 +81,9 @@ class CostStack:
         if s.velocity_weight > 0:
             terms['velocity'] = lambda: s.velocity_weight * velocity_cost(rollout.qd)
         if s.joint_limit_weight > 0:
-            position = soft_bounds(self._lower, self._upper, s.joint_limit_margin)
-            velocity = soft_bounds(-self._velocity, self._velocity, s.joint_limit_margin)
             terms['joint_limits'] = lambda: s.joint_limit_weight * joint_limit_cost(
-                rollout.q, rollout.qd, position, velocity)
+                rollout.q, rollout.qd, self._lower, self._upper, self._velocity,
+                s.joint_limit_margin)
         if s.manipulability_weight > 0 and kin.jacobian is not None:
             terms['manipulability'] = lambda: s.manipulability_weight * manipulability_cost(
                 kin.jacobian.permute(1, 2, 0), s.manipulability_threshold).view(k, h)
