@@ -45,6 +45,10 @@ from trajectory_msgs.msg import JointTrajectory
 
 RESET_TIME = r' at (\d+\.\d+) s$'
 """How the torque controller's ~/reset reply ends: the sim time (s) of the reset."""
+GOAL_LEAD = 0.1
+"""Sim time (s) after a reset at which a trial's goal is stamped to take effect. In lockstep
+10 control ticks take 10 plans, far longer than the goal's message, so it arrives before
+its tick and acts at the same tick in every run (storm_ros.mpc.goal.GoalSchedule)."""
 
 
 class CellMonitor:

@@ -6,7 +6,7 @@ measured. Per speed of the box one lockstep cell (the four nodes with the
 overrides of config/moving_obstacle.yaml: the scene config/scene_moving.yaml
 with the box's speed replaced, a streaming point-cloud filter), one trial per
 goal of config/evaluation.yaml's ``moving_obstacle`` section: reset (the box's
-script restarts), send the goal stamped at the reset, let the box cross, then
+script restarts), send the goal stamped GOAL_LEAD after the reset, let the box cross, then
 allow ``settle`` s of sim time to be back at the goal.
 
 Per trial: the physics steps in contact with an obstacle (the simulator's
@@ -30,7 +30,7 @@ from matplotlib.figure import Figure
 import numpy as np
 from storm_ros.bag.metrics import format_table, write_csv
 from storm_ros.cell import Cell
-from storm_ros.cell_monitor import CellMonitor
+from storm_ros.cell_monitor import CellMonitor, GOAL_LEAD
 from storm_ros.data import data_path, load_yaml
 from storm_ros.settings import parameter_file_values
 from storm_ros.sim.scene import Scene
@@ -112,13 +112,12 @@ class CrossingCell:
         return int(self.monitor.wait_for(fresh, 60.0, 'simulator diagnostics')[
             'obstacle_contact_steps'])
 
-    def cross(self, goal: dict, settle: float, speed: float = 0.0,
-              index: int = 0) -> CrossingTrial:
-        """Reset, hold ``goal`` while the box crosses, then settle s to be back at it."""
+    def cross(self, goal: dict, settle: float, index: int = 0) -> CrossingTrial:
+        """Reset, hold goal ``index`` while the box crosses, then settle s to be back at it."""
         monitor = self.monitor
         start = monitor.reset_arm()
         before = self.contact_steps(start)
-        monitor.send_goal(goal['position'], goal['orientation'], stamp=start)
+        monitor.send_goal(goal['position'], goal['orientation'], stamp=start + GOAL_LEAD)
         passed = start + self.box.motion_start + self.box.motion_duration
         monitor.wait_for(lambda: self.cell.dead() or monitor.sim_time() >= passed,
                          60.0 * (passed - start) + 60.0, 'the box to pass')
@@ -130,7 +129,7 @@ class CrossingCell:
         position_error = monitor.goal_errors(goal)[0]
         planner = monitor.status_values('mppi_planner/controller')
         return CrossingTrial(
-            speed, index, self.contact_steps(end) - before,
+            round(float(np.linalg.norm(self.box.velocity)), 6), index, self.contact_steps(end) - before,
             1e3 * monitor.min_clearance_since(start),
             float('nan') if reached is None else max(reached - passed, 0.0),
             1e3 * position_error,
@@ -203,7 +202,7 @@ def main(argv=None) -> int:
             try:
                 crossing.start()
                 for index, goal in enumerate(goals):
-                    trials.append(crossing.cross(goal, config['settle'], speed, index))
+                    trials.append(crossing.cross(goal, config['settle'], index))
                     bar.set_postfix(speed=speed, contacts=trials[-1].contact_steps)
                     bar.update()
             finally:

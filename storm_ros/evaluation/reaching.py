@@ -3,8 +3,9 @@
 
 One lockstep cell (the four nodes and a bag_recorder) runs every trial: set the
 row's planner parameters live (``ros2 param set``; a row's ``torque_controller``
-ones too, e.g. the emulated latency), reset the arm to the ready
-pose, send the goal, wait ``trial_duration`` s of sim time. Afterwards the bag
+ones too, e.g. the emulated latency), reset the arm to the ready pose, send the
+goal stamped GOAL_LEAD after the reset (so it takes effect at the same tick in
+every run), wait ``trial_duration`` s of sim time from then. Afterwards the bag
 is read back and every trial measured by storm_ros.bag.metrics. The
 experiments (goal sets, ablation rows, the paper's printed row) are
 config/evaluation.yaml. Writes into ``--out``: table2.csv, ablation_<name>.csv
@@ -29,7 +30,7 @@ from storm_ros.bag.plots import plot_record
 from storm_ros.bag.reader import CellRecord
 from storm_ros.bench.timing import machine
 from storm_ros.cell import Cell
-from storm_ros.cell_monitor import CellMonitor
+from storm_ros.cell_monitor import CellMonitor, GOAL_LEAD
 from storm_ros.data import load_yaml
 from storm_ros.evaluation.metrics import read_for_metrics
 from storm_ros.mpc.settings import MPPISettings, PLANNER_FILE, PLANNER_NODE
@@ -117,9 +118,9 @@ class CellSession:
         """Run one trial; return the sim time it ended at."""
         self._set(PLANNER_NODE, trial.parameters)
         self._set(SIMULATOR_NODE, trial.simulator_parameters)
-        self.monitor.reset_arm()
-        self.monitor.send_goal(trial.position, trial.orientation)
-        end = self.monitor.sim_time() + duration
+        start = self.monitor.reset_arm()
+        self.monitor.send_goal(trial.position, trial.orientation, stamp=start + GOAL_LEAD)
+        end = start + GOAL_LEAD + duration
         self.monitor.wait_for(lambda: self.cell.dead() or self.monitor.sim_time() >= end,
                               120.0 * duration + 60.0, f'{duration} s of sim time')
         if self.cell.dead():
