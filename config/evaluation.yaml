@@ -121,16 +121,18 @@ ablations:
           <<: *short_horizon, velocity_weight: 0.0, braking_delays: [10.0]}}
       - {label: 0.6 s paper stop 0, parameters: {<<: *paper_short, stop_weight: 0.0}}
   # Issue 17's emulated planner latency (the torque_controller's lockstep_latency) on
-  # the Table 2 poses, the planner's delay compensation on (auto) and off.
+  # the Table 2 poses, the planner's delay compensation set to the latency and off. In
+  # lockstep the planner measures no latency, so 'auto' (the default) would be off.
   latency:
     goals: hard_poses
     rows:
       - {label: 0 ms, parameters: {}}
-      - {label: 0 ms off, parameters: {delay_compensation: 'off'}}
-      - {label: 60 ms, torque_controller: {lockstep_latency: 0.06}}
+      - {label: 60 ms, parameters: {delay_compensation: '0.06'},
+         torque_controller: {lockstep_latency: 0.06}}
       - {label: 60 ms off, parameters: {delay_compensation: 'off'},
          torque_controller: {lockstep_latency: 0.06}}
-      - {label: 120 ms, torque_controller: {lockstep_latency: 0.12}}
+      - {label: 120 ms, parameters: {delay_compensation: '0.12'},
+         torque_controller: {lockstep_latency: 0.12}}
       - {label: 120 ms off, parameters: {delay_compensation: 'off'},
          torque_controller: {lockstep_latency: 0.12}}
 # The moving obstacle (scripts/evaluate moving; scene config/scene_moving.yaml, node

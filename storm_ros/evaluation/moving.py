@@ -128,8 +128,9 @@ class CrossingCell:
         end = monitor.sim_time()
         position_error = monitor.goal_errors(goal)[0]
         planner = monitor.status_values('mppi_planner/controller')
+        speed = round(float(np.linalg.norm(self.box.velocity)), 6)
         return CrossingTrial(
-            round(float(np.linalg.norm(self.box.velocity)), 6), index, self.contact_steps(end) - before,
+            speed, index, self.contact_steps(end) - before,
             1e3 * monitor.min_clearance_since(start),
             float('nan') if reached is None else max(reached - passed, 0.0),
             1e3 * position_error,
