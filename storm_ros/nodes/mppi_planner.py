@@ -182,6 +182,7 @@ class MPPIPlannerNode(Node):
         self._waiting_state = None  # the newest state of a tick the busy worker could not take
         self._last_qdd = np.zeros(self.robot.dof)
         self._plan_stamps.clear()
+        self._scene_ages.clear()
         self._delays = DelayEstimator()
         self._delay = 0.0
         self._last_plan = None
