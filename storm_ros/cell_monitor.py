@@ -15,7 +15,6 @@ each ``reset_arm``, whose reply names the sim time).
 
 import atexit
 import contextlib
-import re
 import threading
 import time
 
@@ -35,7 +34,8 @@ from storm_ros.collision.clearance import Clearance
 from storm_ros.nodes.diagnostics import SILENT_KEY
 from storm_ros.nodes.launch import SPIN_TIMEOUT
 from storm_ros.nodes.messages import (
-    arrays_to_pose, pose_to_arrays, seconds_to_stamp, stamp_to_seconds, trajectory_to_command)
+    arrays_to_pose, pose_to_arrays, reset_reply_time, seconds_to_stamp, stamp_to_seconds,
+    trajectory_to_command)
 from storm_ros.nodes.qos import RELIABLE, SENSOR
 from storm_ros.robot.model import RobotModel
 from storm_ros.robot.transforms import quaternion_error_percent
@@ -43,8 +43,6 @@ from storm_ros.sim.scene import Scene
 from trajectory_msgs.msg import JointTrajectory
 
 
-RESET_TIME = r' at (\d+\.\d+) s$'
-"""How the torque controller's ~/reset reply ends: the sim time (s) of the reset."""
 GOAL_LEAD = 0.1
 """Sim time (s) after a reset at which a trial's goal is stamped to take effect. In lockstep
 10 control ticks take 10 plans, far longer than the goal's message, so it arrives before
@@ -283,10 +281,9 @@ class CellMonitor:
     def reset_arm(self) -> float:
         """Put the simulated arm back at its initial configuration; return the reset's sim time."""
         response = self.call(Trigger, '/torque_controller/reset', Trigger.Request())
-        match = re.search(RESET_TIME, response.message)
-        if not response.success or match is None:
+        if not response.success:
             raise RuntimeError(f'reset failed: {response.message}')
-        self.motion_origin = float(match.group(1))
+        self.motion_origin = reset_reply_time(response.message)
         return self.motion_origin
 
     def subscribers(self, topic: str) -> int:

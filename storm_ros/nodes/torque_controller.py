@@ -11,7 +11,7 @@ while nobody subscribes), and /diagnostics (the simulator's status, and the
 node's own, which names /storm/command once it falls silent). Service
 ~/reset (std_srvs/Trigger) puts the arm back at ``sim.initial_configuration``
 and restarts the script of the scene's moving obstacles; its reply ends with
-the reset's sim time (storm_ros.cell_monitor.RESET_TIME).
+the reset's sim time (storm_ros.nodes.messages.reset_reply).
 With a ball in the scene (balancing task) it also publishes, at ``ball_rate``
 of sim time, /ball/position (geometry_msgs/PointStamped in the base frame, with
 ``sim.ball_position_noise``: the paper's blob tracker) and /ball/ground_truth
@@ -61,7 +61,8 @@ from storm_ros.control.controller import (
 from storm_ros.nodes.cdr import JointStateEncoder
 from storm_ros.nodes.diagnostics import FaultReporter, INPUT_TIMEOUT, LogThrottle
 from storm_ros.nodes.launch import run_node
-from storm_ros.nodes.messages import seconds_to_stamp, trajectory_to_command, xyz_to_cloud
+from storm_ros.nodes.messages import (
+    reset_reply, seconds_to_stamp, trajectory_to_command, xyz_to_cloud)
 from storm_ros.nodes.parameters import SettingsParameters
 from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
 from storm_ros.robot.model import RobotModel
@@ -250,7 +251,7 @@ class TorqueControllerNode(Node):
         self._actions.put(reset)
         response.success = done.wait(10.0)
         configuration = self._sim_params.current.initial_configuration
-        response.message = (f'reset to {configuration} at {self.cell.time:.3f} s'
+        response.message = (reset_reply(configuration, self.cell.time)
                             if response.success else 'reset not done within 10 s')
         return response
 
