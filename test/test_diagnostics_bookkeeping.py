@@ -1,6 +1,6 @@
 """The bookkeeping behind /diagnostics: the log throttle and the watch on input topics."""
 
-from storm_ros.nodes.diagnostics import InputWatch, LogThrottle
+from storm_ros.nodes.diagnostics import InputWatch, LogThrottle, median_and_p95
 
 
 def test_one_line_per_kind_per_period_with_the_count_held_back():
@@ -35,3 +35,9 @@ def test_an_input_is_lost_after_the_timeout_and_back_with_its_next_message():
     assert watch.heard('/joint_states') == 1.5, 'silent for 1.5 s'
     assert watch.heard('/joint_states') is None
     assert set(watch.silence()) == {'/storm/command'}
+
+
+def test_median_and_p95_fill_the_key_and_skip_empty_windows():
+    assert median_and_p95('latency_%s_ms', []) == {}
+    values = median_and_p95('age_%s_ms', [1.0, 2.0, 3.0, 4.0, 100.0], digits=1)
+    assert values == {'age_median_ms': '3.0', 'age_p95_ms': '80.8'}

@@ -13,6 +13,7 @@ of steady time, and again when they come back.
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from storm_ros.nodes.qos import RELIABLE
@@ -28,6 +29,20 @@ INPUT_CHECK_PERIOD = 0.1
 """Period (s, steady) of the check for lost inputs."""
 SILENT_KEY = 'silent_s: '
 """Prefix of the status value that names a lost input (the value: seconds of silence)."""
+
+
+def median_and_p95(name: str, samples, digits: int = 2) -> dict[str, str]:
+    """
+    Return the diagnostic values name % 'median' and name % 'p95' of samples.
+
+    name: a key with one %s (e.g. 'latency_%s_ms'); samples: numbers already in
+    the key's unit; {} when there are none.
+    """
+    if not len(samples):
+        return {}
+    samples = np.asarray(samples, float)
+    return {name % 'median': f'{np.median(samples):.{digits}f}',
+            name % 'p95': f'{np.percentile(samples, 95):.{digits}f}'}
 
 
 class LogThrottle:

@@ -51,7 +51,7 @@ from storm_ros.mpc.settings import (
 from storm_ros.mpc.worker import PlannerWorker
 from storm_ros.nodes.cdr import encode_pose_stamped, JointStateDecoder
 from storm_ros.nodes.clock_reset import on_clock_reset
-from storm_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC, FaultReporter
+from storm_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC, FaultReporter, median_and_p95
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import (
     arrays_to_pose, cloud_to_xyz, command_to_cdr, joint_state_arrays,
@@ -477,13 +477,9 @@ class MPPIPlannerNode(Node):
         if not self.worker.alive():
             status, level = 'worker process died', DiagnosticStatus.ERROR
         values = {'status': status}
-        if len(times):
-            values['latency_median_ms'] = f'{np.median(times):.2f}'
-            values['latency_p95_ms'] = f'{np.percentile(times, 95):.2f}'
+        values.update(median_and_p95('latency_%s_ms', times))
         values['latencies_ms'] = ' '.join(f'{1e3 * t:.2f}' for t in unreported)
-        if len(scene_ages):
-            values['scene_age_median_ms'] = f'{np.median(scene_ages):.1f}'
-            values['scene_age_p95_ms'] = f'{np.percentile(scene_ages, 95):.1f}'
+        values.update(median_and_p95('scene_age_%s_ms', scene_ages, digits=1))
         if len(stamps) > 1 and stamps[-1] > stamps[0]:
             values['rate_hz'] = f'{(len(stamps) - 1) / (stamps[-1] - stamps[0]):.1f}'
         if plan is not None:

@@ -59,7 +59,8 @@ from storm_ros.camera import CameraSettings, load_camera_settings
 from storm_ros.control.controller import (
     ACCEPTED, BRAKING, ControllerSettings, HOLDING, STALE, TRACKING)
 from storm_ros.nodes.cdr import JointStateEncoder
-from storm_ros.nodes.diagnostics import FaultReporter, INPUT_TIMEOUT, LogThrottle
+from storm_ros.nodes.diagnostics import (
+    FaultReporter, INPUT_TIMEOUT, LogThrottle, median_and_p95)
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import (
     reset_reply, seconds_to_stamp, trajectory_to_command, xyz_to_cloud)
@@ -405,14 +406,8 @@ class TorqueControllerNode(Node):
         Start error: end effector at a trajectory's first point against the
         arm's when it takes over (SimulatedCell.start_errors).
         """
-        values = {}
-        for name, samples in (('command_latency_%s_ms', self._command_latency),
-                              ('start_error_%s_mm', self.cell.start_errors)):
-            if samples:
-                samples = np.array(samples) * 1e3
-                values[name % 'median'] = f'{np.median(samples):.2f}'
-                values[name % 'p95'] = f'{np.percentile(samples, 95):.2f}'
-        return values
+        return {**median_and_p95('command_latency_%s_ms', np.array(self._command_latency) * 1e3),
+                **median_and_p95('start_error_%s_mm', np.array(self.cell.start_errors) * 1e3)}
 
     def _ball_values(self) -> dict:
         if not self._has_ball:
