@@ -24,6 +24,15 @@ goal_sets:
     file: config/overshoot_goals.yaml
     key: goals
     indices: [0, 1, 2, 3, 4, 5]
+  # As far from the ready pose as the paper's Table 2 poses (storm_ros.evaluation.table2_goals).
+  paper_poses:
+    file: config/table2_goals.yaml
+    key: goals
+    indices: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+# Table 2 (planner defaults): reaches of 0.7-0.8 m take longer than the ablations' trials.
+table2:
+  goals: paper_poses
+  trial_duration: 10.0
 # Paper Table 2 (real Franka), STORM ("Ours") row: medians over 5 poses.
 paper_table2:
   position_error_mm: 4.822

@@ -31,8 +31,8 @@ def test_reduced_evaluation_measures_every_trial_from_the_bag(tmp_path):
     assert [(t['experiment'], t['row']) for t in trials] == [
         ('table2', 'defaults')] * 2 + [('particles', '100')] * 2
     for trial in trials:
-        # Every trial starts at the ready pose, 0.3-0.6 m from its goal: it got closer.
-        assert float(trial['position_error_mm']) < 250.0, trial
+        # Every trial starts at the ready pose, 0.3-0.8 m from its goal: it got closer.
+        assert float(trial['position_error_mm']) < 500.0, trial
         assert float(trial['joint_path_length_rad']) > 0.1, trial
         assert 2.3 < float(trial['duration_s']) < 2.7, trial
         assert np.isfinite(float(trial['latency_median_ms'])), trial

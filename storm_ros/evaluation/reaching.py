@@ -5,7 +5,7 @@ One lockstep cell (the four nodes and a bag_recorder) runs every trial: set the
 row's planner parameters live (``ros2 param set``; a row's ``torque_controller``
 ones too, e.g. the emulated latency), reset the arm to the ready pose, send the
 goal stamped GOAL_LEAD after the reset (so it takes effect at the same tick in
-every run), wait ``trial_duration`` s of sim time from then. Afterwards the bag
+every run), wait its experiment's ``trial_duration`` s of sim time from then. Afterwards the bag
 is read back and every trial measured by storm_ros.bag.metrics. The
 experiments (goal sets, ablation rows, the paper's printed row) are
 config/evaluation.yaml. Writes into ``--out``: table2.csv, ablation_<name>.csv
@@ -58,6 +58,7 @@ class Trial:
     position: tuple
     orientation: tuple
     parameters: dict
+    duration: float
     simulator_parameters: dict = dataclasses.field(default_factory=dict)
 
 
@@ -72,16 +73,23 @@ def goal_set(config: dict, name: str, poses: int | None) -> list[tuple[int, dict
 
 
 def plan_trials(config: dict, poses: int | None, experiments: list[str],
-                max_rows: int | None) -> list[Trial]:
-    """Table 2 (planner defaults) if asked for, then each ablation's rows."""
-    def trials(experiment, row, goals, parameters, simulator=None):
+                max_rows: int | None, duration: float | None = None) -> list[Trial]:
+    """
+    Table 2 (planner defaults) if asked for, then each ablation's rows.
+
+    Each lasts ``duration`` s of sim time if given, else its experiment's
+    ``trial_duration`` or the config's.
+    """
+    def trials(spec, experiment, row, parameters, simulator=None):
+        length = duration or spec.get('trial_duration', config['trial_duration'])
         return [Trial(experiment, row, i, tuple(g['position']), tuple(g['orientation']),
-                      parameters, simulator or {}) for i, g in goal_set(config, goals, poses)]
-    plan = trials(TABLE2, 'defaults', 'hard_poses', {}) if TABLE2 in experiments else []
+                      parameters, length, simulator or {})
+                for i, g in goal_set(config, spec['goals'], poses)]
+    plan = trials(config[TABLE2], TABLE2, 'defaults', {}) if TABLE2 in experiments else []
     for name in [e for e in experiments if e != TABLE2]:
         ablation = config['ablations'][name]
         for row in ablation['rows'][:max_rows]:
-            plan += trials(name, row['label'], ablation['goals'],
+            plan += trials(ablation, name, row['label'],
                            {**ablation.get('common', {}), **row.get('parameters', {})},
                            row.get(SIMULATOR_NODE))
     return plan
@@ -114,8 +122,9 @@ class CellSession:
                                        f'{result.reason}')
             current.update(changes)
 
-    def run(self, trial: Trial, duration: float) -> float:
+    def run(self, trial: Trial) -> float:
         """Run one trial; return the sim time it ended at."""
+        duration = trial.duration
         self._set(PLANNER_NODE, trial.parameters)
         self._set(SIMULATOR_NODE, trial.simulator_parameters)
         start = self.monitor.reset_arm()
@@ -233,7 +242,8 @@ def save_run(out: Path, trials: list[Trial], ends: list[float]) -> None:
 def load_run(out: Path) -> tuple[list[Trial], list[float]]:
     runs = yaml.safe_load((out / 'trials.yaml').read_text())
     trials = [Trial(r['experiment'], r['row'], r['goal_index'], tuple(r['position']),
-                    tuple(r['orientation']), r['parameters'], r.get('simulator_parameters', {}))
+                    tuple(r['orientation']), r['parameters'], r['duration'],
+                    r.get('simulator_parameters', {}))
               for r in runs]
     return trials, [r['end'] for r in runs]
 
@@ -242,14 +252,14 @@ def run_trials(args, config: dict, trials: list[Trial]) -> list[float]:
     """Run every trial in one cell; return their end times (s, sim)."""
     args.out.mkdir(parents=True, exist_ok=False)
     domain = args.domain_id if args.domain_id is not None else random.randint(1, 200)
-    print(f'{len(trials)} trials of {args.duration} s sim time in a lockstep cell '
-          f'(ROS_DOMAIN_ID={domain}); output in {args.out}')
+    print(f'{len(trials)} trials, {sum(t.duration for t in trials):.0f} s of sim time in a '
+          f'lockstep cell (ROS_DOMAIN_ID={domain}); output in {args.out}')
     session = CellSession(args.out, config['topics'], domain)
     ends = []
     try:
         session.start()
         for trial in tqdm(trials, desc='trials', unit='trial'):
-            ends.append(session.run(trial, args.duration))
+            ends.append(session.run(trial))
     finally:
         session.close()
         save_run(args.out, trials, ends)
@@ -267,8 +277,8 @@ def main(argv=None) -> int:
     parser.add_argument('--experiments', nargs='+', default=experiments, choices=experiments,
                         help='default: all')
     parser.add_argument('--max-rows', type=int, default=None, help='first N rows of each')
-    parser.add_argument('--duration', type=float, default=config['trial_duration'],
-                        help='sim seconds per trial')
+    parser.add_argument('--duration', type=float, default=None,
+                        help='sim seconds per trial (default: each experiment\'s)')
     parser.add_argument('--domain-id', type=int, default=None)
     parser.add_argument('--measure', action='store_true',
                         help='measure the finished run in --out again instead of running')
@@ -276,7 +286,7 @@ def main(argv=None) -> int:
     if args.measure:
         trials, ends = load_run(args.out)
     else:
-        trials = plan_trials(config, args.poses, args.experiments, args.max_rows)
+        trials = plan_trials(config, args.poses, args.experiments, args.max_rows, args.duration)
         ends = run_trials(args, config, trials)
     planner = MPPISettings.defaults()
     segments, metrics, record = measure(args.out / 'bag', trials, ends, planner)
