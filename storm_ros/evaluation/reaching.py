@@ -278,7 +278,7 @@ def main(argv=None) -> int:
                         help='default: all')
     parser.add_argument('--max-rows', type=int, default=None, help='first N rows of each')
     parser.add_argument('--duration', type=float, default=None,
-                        help='sim seconds per trial (default: each experiment\'s)')
+                        help="sim seconds per trial (default: each experiment's)")
     parser.add_argument('--domain-id', type=int, default=None)
     parser.add_argument('--measure', action='store_true',
                         help='measure the finished run in --out again instead of running')
