@@ -31,6 +31,15 @@ goal_sets:
     indices: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
 # Table 2 (planner defaults): reaches of 0.7-0.8 m take longer than the ablations' trials.
 table2:
+  title: 'Table 2 analogue: long reaches from the ready pose (paper 4.2, Table 2)'
+  about: >-
+    Ten goals of `config/table2_goals.yaml` (`python -m
+    storm_ros.evaluation.table2_goals`): tool poses 0.70-0.82 m (straight line) and
+    89-141 deg from the ready pose's, on both sides of the robot, 0.23-0.80 m high,
+    some beyond the crate and the post. The paper's row is the real Franka with its
+    own low-level controller (median over 5 poses, each reached from the previous
+    one); ours is MuJoCo with the Eq 8 torque law, so the errors compare in kind,
+    not one to one.
   goals: paper_poses
   trial_duration: 10.0
 # Paper Table 2 (real Franka), STORM ("Ours") row: medians over 5 poses.
@@ -44,6 +53,10 @@ paper_table2:
 # of the ablation's common ones; defaults are restored after the ablation.
 ablations:
   particles:
+    title: 'Number of particles (paper 5.1, Fig. 5)'
+    about: >-
+      The six hard poses at 100 to 1000 particles; everything else at the
+      defaults.
     goals: hard_poses
     rows:
       - {label: '100', parameters: {num_particles: 100}}
@@ -51,6 +64,12 @@ ablations:
       - {label: '500', parameters: {num_particles: 500}}
       - {label: '1000', parameters: {num_particles: 1000}}
   self_collision_weight:
+    title: 'Self-collision weight (paper Table 3)'
+    about: >-
+      Goals: the five targets of `config/self_collision_targets.yaml`, whose every
+      IK solution penetrates; scene cost off. With the cost on, the arm should
+      stay out of self-collision (0 steps) at the price of not reaching; without
+      it, it reaches into collision.
     goals: self_collision_targets
     common: {scene_collision_mode: 'off'}
     rows:
@@ -60,6 +79,14 @@ ablations:
   # The hard poses keep every joint inside the inner 60 % of its range; the
   # self-collision targets pull joints to their limits (paper Table 4).
   joint_limit_weight:
+    title: 'Joint-limit weight (paper Table 4)'
+    about: >-
+      Goals: the five self-collision targets, which pull joints to their limits
+      (the hard poses keep every joint in the inner 60 % of its range); scene cost
+      off. Steps: control steps (10 ms) with a measured joint outside the soft
+      limits (`joint_limit_margin` of the range inside the hard limits), summed
+      over a row's poses. The paper: 1624 / 218 / 49 / 0 / 0 steps at weights 0 /
+      50 / 100 / 500 / 1000.
     goals: self_collision_targets
     common: {scene_collision_mode: 'off'}
     rows:
@@ -69,18 +96,28 @@ ablations:
       - {label: '500', parameters: {joint_limit_weight: 500.0}}
       - {label: '1000', parameters: {joint_limit_weight: 1000.0}}
   manipulability_weight:
+    title: 'Manipulability weight (paper Fig. 6)'
+    about: >-
+      The six hard poses at manipulability weights 0, 10 (default) and 100.
     goals: hard_poses
     rows:
       - {label: '0', parameters: {manipulability_weight: 0.0}}
       - {label: '10', parameters: {manipulability_weight: 10.0}}
       - {label: '100', parameters: {manipulability_weight: 100.0}}
   stop_weight:
+    title: 'Stop weight (paper Fig. 6)'
+    about: >-
+      The six hard poses at stop weights 0, 100 (default) and 1000.
     goals: hard_poses
     rows:
       - {label: '0', parameters: {stop_weight: 0.0}}
       - {label: '100', parameters: {stop_weight: 100.0}}
       - {label: '1000', parameters: {stop_weight: 1000.0}}
   halton_vs_random:
+    title: 'Halton vs pseudo-random sampling (paper Fig. 7)'
+    about: >-
+      The six hard poses with the Halton B-spline sampler and the pseudo-random
+      comb sampler, each at 100 and 500 particles.
     goals: hard_poses
     rows:
       - {label: halton 100, parameters: {sampler: halton_bspline, num_particles: 100}}
@@ -88,12 +125,20 @@ ablations:
       - {label: halton 500, parameters: {sampler: halton_bspline, num_particles: 500}}
       - {label: random 500, parameters: {sampler: random_comb, num_particles: 500}}
   comb_vs_bspline:
+    title: 'Comb filter vs B-spline smoothing (paper Figs. 8, 9)'
+    about: >-
+      The six hard poses with the comb-filtered sampler, the B-spline one and the
+      default mix of both.
     goals: hard_poses
     rows:
       - {label: comb, parameters: {sampler: random_comb}}
       - {label: bspline, parameters: {sampler: halton_bspline}}
       - {label: mixed, parameters: {sampler: mixed}}
   pose_norm:
+    title: 'Squared (Eq 1) vs linear pose norm'
+    about: >-
+      The six hard poses with Eq 1's squared norms and released STORM's linear
+      ones (the default).
     goals: hard_poses
     rows:
       - {label: squared (Eq 1), parameters: {pose_norm: squared}}
@@ -101,6 +146,11 @@ ablations:
   # Issue 3's stopping options (README "Choices"): coast-then-brake particles,
   # random noise signs, and the acceleration that Eq 2's stop bound assumes.
   stopping:
+    title: 'Stopping options'
+    about: >-
+      The six hard poses with the defaults, random noise signs (`flip_signs`),
+      coast-then-brake particles (`braking_delays` 0.1 and 0.2 s at half the
+      limits) and both.
     goals: hard_poses
     rows:
       - {label: defaults, parameters: {}}
@@ -109,6 +159,9 @@ ablations:
                                               braking_acceleration_fraction: 0.5}}
       - {label: both, parameters: {<<: *braking, flip_signs: true}}
   stop_acceleration_fraction:
+    title: "Acceleration of Eq 2's stop bound"
+    about: >-
+      The six hard poses with the default `stop_acceleration_fraction` and 0.02.
     goals: hard_poses
     rows:
       - {label: default, parameters: {}}
@@ -117,6 +170,13 @@ ablations:
   # off, at the default horizon (1.95 s) and at 30 steps of 0.02 s (0.6 s), there
   # also with the paper's costs and sampler alone.
   stop_cost_translations:
+    title: 'Stop cost on the overshoot goals (paper 5.2.4, Fig. 6c)'
+    about: >-
+      The six position-only reaches of `config/overshoot_goals.yaml`, the stop
+      cost on (100) and off, at the default horizon (1.95 s) and at 30 steps of
+      0.02 s (0.6 s), there also with the paper's costs and sampler alone (no
+      velocity damping, no braking particle). Overshoot: the largest distance the
+      tool regains after its closest approach.
     goals: translations
     rows:
       - {label: stop 100, parameters: {}}
@@ -133,6 +193,13 @@ ablations:
   # the Table 2 poses, the planner's delay compensation set to the latency and off. In
   # lockstep the planner measures no latency, so 'auto' (the default) would be off.
   latency:
+    title: 'Emulated planner latency'
+    about: >-
+      The six hard poses with the torque_controller's `lockstep_latency` at 0, 60
+      and 120 ms: every command applies that long after the state it was planned
+      from. The planner's `delay_compensation` is set to the latency or `off` (in
+      lockstep the planner measures no latency, so its default `auto` would be
+      off).
     goals: hard_poses
     rows:
       - {label: 0 ms, parameters: {}}
@@ -144,6 +211,17 @@ ablations:
          torque_controller: {lockstep_latency: 0.12}}
       - {label: 120 ms off, parameters: {delay_compensation: 'off'},
          torque_controller: {lockstep_latency: 0.12}}
+  # Table 2's goals with twice the particles: in the kinematic harness, 500 particles
+  # leave some of these goals in local minima of the orientation that 1000 escape.
+  paper_poses_particles:
+    title: 'Table 2 goals at 1000 particles'
+    about: >-
+      Table 2's ten goals, trials of 10 s, with 1000 particles instead of the default
+      500; compare with Table 2's rows.
+    goals: paper_poses
+    trial_duration: 10.0
+    rows:
+      - {label: '1000', parameters: {num_particles: 1000}}
 # The moving obstacle (scripts/evaluate moving; scene config/scene_moving.yaml, node
 # settings config/moving_obstacle.yaml): per speed of the box (m/s) one lockstep cell,
 # one trial per goal: reset, hold the goal while the box crosses it, then settle s of

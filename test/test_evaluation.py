@@ -6,7 +6,7 @@ import dataclasses
 import numpy as np
 from ros_harness import fresh_domain_id
 from storm_ros.data import load_yaml
-from storm_ros.evaluation import reaching
+from storm_ros.evaluation import reaching, report
 from storm_ros.mpc.settings import CollisionSettings, MPPISettings
 from storm_ros.nodes.mppi_planner import PlannerNodeSettings
 from storm_ros.nodes.torque_controller import TorqueControllerSettings
@@ -44,6 +44,18 @@ def test_reduced_evaluation_measures_every_trial_from_the_bag(tmp_path):
     for name in (*PLOTS, 'ablation_particles.png', 'results.md', 'bag/metadata.yaml'):
         assert (out / name).is_file(), name
     assert 'Table 2 analogue' in (out / 'results.md').read_text()
+    # The documentation page of the same run, measured again from its bag.
+    page, figures = tmp_path / 'docs' / 'results.md', tmp_path / 'docs' / 'figures'
+    assert report.main([str(out), '--page', str(page), '--figures', str(figures)]) == 0
+    text = page.read_text()
+    assert f'| run | `scripts/evaluate reaching --out {out}' in text
+    median = float(ablation[0]['position_error_mm'])
+    q1, q3 = float(ablation[0]['position_error_mm_q1']), float(ablation[0]['position_error_mm_q3'])
+    assert q1 <= median <= q3
+    assert f'| 100 | 2 | {ablation[0]["reached"]} | {median:.4g} ({q1:.4g}-{q3:.4g}) |' in text
+    for name in ('ablation_particles.png', 'table2_ee_error.png', 'table2_joint_velocities.png'):
+        assert (figures / name).is_file(), name
+        assert f'](figures/{name})' in text, name
 
 
 def test_every_ablation_row_sets_valid_planner_and_simulator_parameters():

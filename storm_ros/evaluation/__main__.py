@@ -5,6 +5,7 @@
     scripts/evaluate reaching         Table 2 analogue and the section 5 ablations
     scripts/evaluate balance          the ball-balancing task (paper section 4.1)
     scripts/evaluate moving           a box crossing the arm's path at several speeds
+    scripts/evaluate report RUN...    docs/results.md from finished reaching runs
 
 ``scripts/evaluate <command> --help`` lists each one's options.
 """
@@ -17,6 +18,7 @@ COMMANDS = {
     'reaching': 'storm_ros.evaluation.reaching',
     'balance': 'storm_ros.evaluation.balance',
     'moving': 'storm_ros.evaluation.moving',
+    'report': 'storm_ros.evaluation.report',
 }
 
 
