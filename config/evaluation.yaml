@@ -34,12 +34,12 @@ table2:
   title: 'Table 2 analogue: long reaches from the ready pose (paper 4.2, Table 2)'
   about: >-
     Ten goals of `config/table2_goals.yaml` (`python -m
-    storm_ros.evaluation.table2_goals`): tool poses 0.70-0.82 m (straight line) and
-    89-141 deg from the ready pose's, on both sides of the robot, 0.23-0.80 m high,
-    some beyond the crate and the post. The paper's row is the real Franka with its
-    own low-level controller (median over 5 poses, each reached from the previous
-    one); ours is MuJoCo with the Eq 8 torque law, so the errors compare in kind,
-    not one to one.
+    storm_ros.evaluation.table2_goals`): tool poses 0.70-0.84 m (straight line) and
+    66-145 deg from the ready pose's, 0.27-0.76 m high, on both sides of the robot
+    beyond the crate and the post, each with a solution inside the inner 60 % of
+    every joint range. The paper's row is the real Franka with its own low-level
+    controller (median over 5 poses, each reached from the previous one); ours is
+    MuJoCo with the Eq 8 torque law, so the errors compare in kind, not one to one.
   goals: paper_poses
   trial_duration: 10.0
 # Paper Table 2 (real Franka), STORM ("Ours") row: medians over 5 poses.
@@ -211,17 +211,21 @@ ablations:
          torque_controller: {lockstep_latency: 0.12}}
       - {label: 120 ms off, parameters: {delay_compensation: 'off'},
          torque_controller: {lockstep_latency: 0.12}}
-  # Table 2's goals with twice the particles: in the kinematic harness, 500 particles
-  # leave some of these goals in local minima of the orientation that 1000 escape.
-  paper_poses_particles:
-    title: 'Table 2 goals at 1000 particles'
+  # Table 2's goals with more particles, and with the pose norm linear in the tool axes'
+  # angles: in the kinematic harness, the default's chord norm is flat near a half turn
+  # and 500 particles leave some of these goals in local minima of the orientation.
+  paper_poses_options:
+    title: 'Table 2 goals: 1000 particles, axis-angle pose norm'
     about: >-
       Table 2's ten goals, trials of 10 s, with 1000 particles instead of the default
-      500; compare with Table 2's rows.
+      500, and with `pose_norm: axis_angle` (linear in the angle between each tool axis
+      and the goal's, where the default `linear` is linear in their chord); compare with
+      Table 2's rows.
     goals: paper_poses
     trial_duration: 10.0
     rows:
-      - {label: '1000', parameters: {num_particles: 1000}}
+      - {label: 1000 particles, parameters: {num_particles: 1000}}
+      - {label: axis_angle norm, parameters: {pose_norm: axis_angle}}
 # The moving obstacle (scripts/evaluate moving; scene config/scene_moving.yaml, node
 # settings config/moving_obstacle.yaml): per speed of the box (m/s) one lockstep cell,
 # one trial per goal: reset, hold the goal while the box crosses it, then settle s of

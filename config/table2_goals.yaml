@@ -2,53 +2,53 @@
 # Tool goals (panda_link0, position m, quaternion x y z w) as far from the ready
 # pose as the paper's Table 2 poses; configuration: one solution (rad).
 goals:
-- position: [0.2175, -0.7899, 0.2919]
-  orientation: [0.64573, 0.49737, -0.43275, 0.38521]
-  configuration: [-0.4452, 1.125, -1.1079, -1.6531, 0.3043, 3.3073, -1.5241]
-  distance_from_ready_m: 0.818
-  rotation_from_ready_deg: 99.6
-- position: [0.3476, -0.7083, 0.644]
-  orientation: [0.71127, -0.07467, 0.20374, 0.66859]
-  configuration: [-0.596, 0.3999, -0.7786, -1.3112, -1.5173, 3.1036, 1.4103]
-  distance_from_ready_m: 0.727
-  rotation_from_ready_deg: 89.3
-- position: [0.204, -0.7047, 0.4901]
-  orientation: [-0.3942, -0.18789, 0.80876, 0.39396]
-  configuration: [-1.0202, 1.2161, -0.0612, -0.6035, -2.1486, 1.0094, -1.8103]
+- position: [0.2207, -0.8085, 0.27]
+  orientation: [-0.61046, 0.72671, -0.29727, 0.10422]
+  configuration: [-1.6342, 0.854, 0.4134, -1.1651, 0.2558, 2.3866, 0.958]
+  distance_from_ready_m: 0.841
+  rotation_from_ready_deg: 104.8
+- position: [0.4304, -0.729, 0.3107]
+  orientation: [0.78859, 0.18925, 0.57583, 0.10361]
+  configuration: [-1.5483, 1.0373, 0.6463, -0.989, 0.8025, 2.1451, -1.3546]
+  distance_from_ready_m: 0.76
+  rotation_from_ready_deg: 75.9
+- position: [0.2348, -0.7207, 0.4671]
+  orientation: [0.77937, -0.30574, 0.17506, 0.51813]
+  configuration: [-0.905, 0.2737, -0.4339, -1.7132, -1.2933, 2.9128, 1.4277]
+  distance_from_ready_m: 0.725
+  rotation_from_ready_deg: 77.6
+- position: [0.3951, -0.6973, 0.602]
+  orientation: [-0.6249, 0.43888, -0.52434, 0.37677]
+  configuration: [-1.1905, 0.6651, -0.1708, -0.8702, 1.4943, 1.799, 0.5333]
   distance_from_ready_m: 0.712
-  rotation_from_ready_deg: 133.6
-- position: [0.4871, -0.678, 0.4864]
-  orientation: [-0.33324, 0.7321, -0.58468, 0.10553]
-  configuration: [-0.5623, 0.5925, -0.3708, -1.3268, 1.347, 3.1676, 0.9821]
-  distance_from_ready_m: 0.702
-  rotation_from_ready_deg: 141.1
-- position: [0.4862, -0.647, 0.2596]
-  orientation: [0.35982, 0.7856, 0.07568, 0.49762]
-  configuration: [-1.898, 1.3381, 1.2799, -1.555, -0.8689, 2.8748, -2.2829]
-  distance_from_ready_m: 0.709
-  rotation_from_ready_deg: 137.8
-- position: [0.2106, -0.6392, 0.7956]
-  orientation: [0.7036, 0.28524, -0.53255, 0.37414]
-  configuration: [-1.9914, 0.6339, 1.7009, -1.1888, -2.1199, 1.4967, -0.9325]
+  rotation_from_ready_deg: 102.7
+- position: [0.2236, -0.6583, 0.7227]
+  orientation: [-0.65253, 0.31679, -0.66369, 0.18267]
+  configuration: [0.6912, -0.7024, -1.5717, -1.3171, 0.6252, 2.2491, 0.2271]
+  distance_from_ready_m: 0.704
+  rotation_from_ready_deg: 98.5
+- position: [0.5486, 0.6473, 0.344]
+  orientation: [0.75942, 0.29038, 0.53446, 0.23089]
+  configuration: [1.4005, 0.884, -0.6565, -1.1853, -0.9198, 2.3866, 1.7296]
+  distance_from_ready_m: 0.706
+  rotation_from_ready_deg: 81.2
+- position: [0.3347, 0.6807, 0.2669]
+  orientation: [0.30024, 0.5598, 0.32362, 0.70125]
+  configuration: [1.5333, 0.881, -0.2011, -1.4155, -1.67, 1.6231, 0.876]
   distance_from_ready_m: 0.716
-  rotation_from_ready_deg: 90.6
-- position: [0.4696, 0.6812, 0.4754]
-  orientation: [-0.3909, 0.84623, 0.28588, 0.22221]
-  configuration: [0.2084, 1.2727, 1.7689, -1.104, -1.4046, 2.0067, -1.8491]
-  distance_from_ready_m: 0.7
-  rotation_from_ready_deg: 134.0
-- position: [0.2934, 0.683, 0.6898]
-  orientation: [-0.50239, -0.49414, -0.6958, 0.13886]
-  configuration: [2.1494, 0.498, -1.0959, -1.3827, 1.5336, 3.2659, -0.8866]
-  distance_from_ready_m: 0.713
-  rotation_from_ready_deg: 119.7
-- position: [0.4566, 0.7065, 0.2292]
-  orientation: [-0.43254, 0.68671, 0.05726, 0.58142]
-  configuration: [1.4658, 0.9617, -0.7304, -1.2479, -2.0435, 3.0458, -0.1216]
-  distance_from_ready_m: 0.767
-  rotation_from_ready_deg: 128.7
-- position: [0.2874, 0.7125, 0.378]
-  orientation: [-0.52335, -0.67918, -0.45748, 0.23563]
-  configuration: [0.4997, 0.5526, 0.6408, -1.7419, -1.1009, 3.2762, 1.0079]
-  distance_from_ready_m: 0.721
-  rotation_from_ready_deg: 116.9
+  rotation_from_ready_deg: 145.1
+- position: [0.2057, 0.7007, 0.7608]
+  orientation: [-0.66217, -0.01212, 0.4425, 0.60464]
+  configuration: [0.2784, 0.5768, 1.299, -1.1851, 1.0036, 2.3438, 1.5315]
+  distance_from_ready_m: 0.759
+  rotation_from_ready_deg: 97.1
+- position: [0.3291, 0.734, 0.5799]
+  orientation: [-0.84013, -0.43807, -0.25703, 0.19028]
+  configuration: [0.7744, 0.6631, 0.7506, -0.8284, -0.573, 2.0068, 1.1532]
+  distance_from_ready_m: 0.74
+  rotation_from_ready_deg: 65.7
+- position: [0.2024, 0.8225, 0.3831]
+  orientation: [-0.79953, 0.2211, 0.3518, 0.43372]
+  configuration: [0.9686, 0.6828, 0.4335, -1.3142, 1.1388, 2.6175, 1.6694]
+  distance_from_ready_m: 0.836
+  rotation_from_ready_deg: 73.8

@@ -32,7 +32,7 @@ def pose_cost():
 
 def test_pose_cost_is_zero_at_the_goal(pose_cost):
     at_goal = pose12(rot_z(0.3)[None], [[0.5, 0.0, 0.3]])
-    for norm in ('squared', 'linear'):
+    for norm in ('squared', 'linear', 'axis_angle'):
         value = pose_cost(at_goal, 150.0, 20.0, [1, 1, 1], [1, 1, 1], norm)
         assert value.item() == pytest.approx(0.0, abs=1e-12)
 
@@ -62,6 +62,21 @@ def test_pose_cost_rotation_term(pose_cost):
     tilted = pose12((rot_z(0.3) @ quat_xyzw_to_matrix([np.sin(0.1), 0, 0, np.cos(0.1)]))[None],
                     [[0.5, 0.0, 0.3]])
     assert pose_cost(tilted, 150.0, 20.0, [0, 0, 1], [1, 1, 1], 'squared').item() > 1e-3
+
+
+def test_axis_angle_norm_keeps_its_slope_at_a_half_turn(pose_cost):
+    def cost(angle, norm):
+        pose = pose12((rot_z(0.3) @ rot_z(angle))[None], [[0.5, 0.0, 0.3]])
+        return pose_cost(pose, 150.0, 20.0, [1, 2, 5], [1, 1, 1], norm).item()
+    # About the goal z axis both tool x and y axes turn by the angle: c_phi = (1 + 2) a^2.
+    for angle in (0.2, 2.0, 3.0):
+        assert cost(angle, 'axis_angle') == pytest.approx(20.0 * np.sqrt(3) * angle)
+    # Near the goal the chord is the angle: 'axis_angle' is 'linear' there.
+    assert cost(1e-3, 'axis_angle') == pytest.approx(cost(1e-3, 'linear'), rel=1e-6)
+    # Near a half turn the chord is nearly flat, the angle is not.
+    linear_slope = cost(3.1, 'linear') - cost(3.0, 'linear')
+    angle_slope = cost(3.1, 'axis_angle') - cost(3.0, 'axis_angle')
+    assert angle_slope > 10 * linear_slope > 0
 
 
 def test_stop_cost():

@@ -41,7 +41,7 @@ def rotation_angle_deg(rotation: np.ndarray, reference: np.ndarray) -> np.ndarra
 
 
 def find_goals(robot: RobotModel, scene: Scene, count: int = 10, seed: int = 0,
-               candidates: int = 200_000, range_fraction: float = 0.8,
+               candidates: int = 400_000, range_fraction: float = 0.6,
                min_distance: float = 0.7, min_rotation_deg: float = 60.0,
                max_rotation_deg: float = 150.0, min_front: float = 0.2,
                min_height: float = 0.2, max_height: float = 0.8,

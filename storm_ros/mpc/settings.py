@@ -73,8 +73,9 @@ class MPPISettings:
                                                  'axis x, y, z', 0.0, 1e6)
     orientation_axis_weights: list[float] = setting('alpha1: orientation error weight per '
                                                     'goal axis x, y, z', 0.0, 1e6)
-    pose_norm: str = setting('pose cost norm: squared (Eq 1) or linear (released STORM)',
-                             choices=('squared', 'linear'))
+    pose_norm: str = setting('pose cost norm: squared (Eq 1), linear (released STORM) or '
+                             'axis_angle (linear in the tool axes\' angles)',
+                             choices=('squared', 'linear', 'axis_angle'))
     stop_weight: float = setting('alpha_s weight of the stop cost', 0.0, 1e6)
     stop_acceleration_fraction: float = setting('fraction of the acceleration limits assumed '
                                                 'for stopping', 0.01, 1.0)
