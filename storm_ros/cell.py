@@ -4,7 +4,9 @@ Start the simulated cell: the four nodes as separate processes, in one ROS domai
 There is no ros2 launch in a pip-only install, so this is the cell's launcher
 (scripts/demo, the closed-loop tests and ``scripts/bench loop`` use it). Every
 process gets ``ROS_DOMAIN_ID`` and its log file; ``stop()`` ends them all with
-SIGINT, then SIGTERM, then SIGKILL.
+SIGINT, then SIGTERM, then SIGKILL. A SIGTERM to the launching process (e.g.
+``kill`` of a long evaluation) raises SystemExit in its main thread, so its
+``finally: cell.stop()`` runs instead of leaving the nodes running.
 """
 
 import os
@@ -13,6 +15,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 
 import yaml
 
@@ -76,6 +79,17 @@ class NodeProcess:
         return self.process.wait()
 
 
+def _exit_on_sigterm(signum, _frame) -> None:
+    raise SystemExit(128 + signum)
+
+
+def exit_on_sigterm() -> None:
+    """Turn SIGTERM into SystemExit (main thread, only where no handler is set yet)."""
+    if (threading.current_thread() is threading.main_thread()
+            and signal.getsignal(signal.SIGTERM) is signal.SIG_DFL):
+        signal.signal(signal.SIGTERM, _exit_on_sigterm)
+
+
 class Cell:
     """
     The four cell nodes; ``parameters`` maps a node name to its ``-p`` overrides.
@@ -88,6 +102,7 @@ class Cell:
     def __init__(self, domain_id: int, lockstep: bool, parameters: dict | None = None,
                  log_dir: str | Path | None = None, nodes=CELL_NODES,
                  bag: str | Path | None = None):
+        exit_on_sigterm()
         self.domain_id = domain_id
         self.log_dir = Path(log_dir or tempfile.mkdtemp(prefix='storm_ros-cell-'))
         self.processes: dict[str, NodeProcess] = {}

@@ -1,0 +1,47 @@
+"""The cell launcher ends its nodes when it is itself ended with SIGTERM."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+from ros_harness import fresh_domain_id
+
+LAUNCHER = """
+import sys, time
+from storm_ros.cell import Cell
+cell = Cell(int(sys.argv[1]), lockstep=True, nodes=('joint_state_filter',))
+try:
+    print(cell.processes['joint_state_filter'].process.pid, flush=True)
+    time.sleep(600)
+finally:
+    cell.stop()
+"""
+
+
+def alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    with open(f'/proc/{pid}/stat') as stream:
+        return stream.read().split()[2] != 'Z'
+
+
+def test_a_terminated_launcher_stops_its_nodes():
+    launcher = subprocess.Popen([sys.executable, '-c', LAUNCHER, str(fresh_domain_id())],
+                                stdout=subprocess.PIPE, text=True)
+    node = int(launcher.stdout.readline())
+    try:
+        assert alive(node)
+        launcher.send_signal(signal.SIGTERM)
+        assert launcher.wait(30) == 128 + signal.SIGTERM
+        deadline = time.monotonic() + 10.0
+        while alive(node) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not alive(node), 'the node outlived its launcher'
+    finally:
+        for pid in (node, launcher.pid):
+            if alive(pid):
+                os.kill(pid, signal.SIGKILL)
