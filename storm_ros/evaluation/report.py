@@ -153,9 +153,10 @@ def render(runs: list[Run], config: dict, figures: Path, link: str = '') -> str:
     """
     done = {t.experiment for run in runs for t in run.trials}
     text = ["# Results: the paper's experiments in simulation", '', INTRO, '',
-            '| run | command | machine | date | commit |', '|---|---|---|---|---|']
+            '| run | command | machine | date | commit | note |', '|---|---|---|---|---|---|']
     text += [f'| {run.folder.name} | `{run.info["command"]}` | {run.info["machine"]} | '
-             f'{run.info["date"]} | {run.info["commit"]} |' for run in runs]
+             f'{run.info["date"]} | {run.info["commit"]} | {run.info.get("note", "")} |'
+             for run in runs]
     for name in [TABLE2, *config['ablations']]:
         if name not in done:
             continue

@@ -2,8 +2,10 @@
 A run folder of ``scripts/evaluate reaching``: its trials, how it was made, its metrics.
 
 The folder holds the cell's bag (bag/), trials.yaml (every trial and the sim
-time it ended at) and run.yaml (command, machine, date, commit), so that
+time it ended at) and run.yaml (command, machine, date, commit, and an optional note), so that
 ``scripts/evaluate report`` and ``--measure`` measure a run again from its bag.
+A run cut short keeps the trials it finished (its bag also holds the goal of
+the trial it was in); a run's trials may also be cut to a prefix by hand.
 """
 
 import dataclasses
@@ -12,6 +14,7 @@ from datetime import datetime
 from pathlib import Path
 import subprocess
 
+import numpy as np
 from storm_ros.bag.metrics import ReachingMetrics, SegmentMetrics
 from storm_ros.bag.reader import CellRecord
 from storm_ros.bench.timing import machine
@@ -80,10 +83,12 @@ def load_run(folder: Path) -> tuple[dict, list[Trial], list[float]]:
 
 def measure(bag: Path, trials: list[Trial], ends: list[float],
             planner: MPPISettings) -> tuple[list[SegmentMetrics], ReachingMetrics, CellRecord]:
-    """Read the bag back and measure every trial."""
+    """Read the bag back and measure every trial: trial i is the bag's goal i."""
     metrics, record = read_for_metrics(bag, planner)
-    if len(record.goals) != len(trials):
-        raise RuntimeError(f'{bag} holds {len(record.goals)} goals for {len(trials)} trials')
+    sent = [goal.position for goal in record.goals[:len(trials)]]
+    if len(sent) < len(trials) or not np.allclose(sent, [t.position for t in trials],
+                                                  atol=1e-6):
+        raise RuntimeError(f"the goals in {bag} are not the {len(trials)} trials' goals")
     return [metrics.segment(record, i, end) for i, end in enumerate(ends)], metrics, record
 
 
