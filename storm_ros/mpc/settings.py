@@ -74,7 +74,7 @@ class MPPISettings:
     orientation_axis_weights: list[float] = setting('alpha1: orientation error weight per '
                                                     'goal axis x, y, z', 0.0, 1e6)
     pose_norm: str = setting('pose cost norm: squared (Eq 1), linear (released STORM) or '
-                             'axis_angle (linear in the tool axes\' angles)',
+                             'axis_angle (linear in the angles of the tool axes)',
                              choices=('squared', 'linear', 'axis_angle'))
     stop_weight: float = setting('alpha_s weight of the stop cost', 0.0, 1e6)
     stop_acceleration_fraction: float = setting('fraction of the acceleration limits assumed '
