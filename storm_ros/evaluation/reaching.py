@@ -26,10 +26,9 @@ from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor, GOAL_LEAD
 from storm_ros.data import load_yaml
 from storm_ros.evaluation.report import CONFIG, render, TABLE2, write_tables
-from storm_ros.evaluation.runs import measure_run, run_info, save_run, Trial
-from storm_ros.mpc.settings import MPPISettings, PLANNER_FILE, PLANNER_NODE
-from storm_ros.settings import parameter_file_values
-from storm_ros.sim.cell import NODE_NAME as SIMULATOR_NODE, PARAMETER_FILE as SIMULATOR_FILE
+from storm_ros.evaluation.runs import measure_run, node_defaults, run_info, save_run, Trial
+from storm_ros.mpc.settings import MPPISettings, PLANNER_NODE
+from storm_ros.sim.cell import NODE_NAME as SIMULATOR_NODE
 from tqdm import tqdm
 
 
@@ -74,8 +73,7 @@ class CellSession:
         self.cell = Cell(domain, lockstep=True, log_dir=folder / 'logs', bag=self.bag,
                          parameters={'bag_recorder': {'topics': topics}})
         self.monitor = CellMonitor(domain)
-        self.defaults = {PLANNER_NODE: parameter_file_values(PLANNER_FILE, PLANNER_NODE),
-                         SIMULATOR_NODE: parameter_file_values(SIMULATOR_FILE, SIMULATOR_NODE)}
+        self.defaults = node_defaults()
         self._current: dict[str, dict] = {node: {} for node in self.defaults}
 
     def start(self) -> None:

@@ -19,7 +19,9 @@ from matplotlib.figure import Figure
 import numpy as np
 from storm_ros.bag.metrics import SegmentMetrics, write_csv
 from storm_ros.data import load_yaml
-from storm_ros.evaluation.runs import measure_run, Run
+from storm_ros.evaluation.runs import measure_run, node_defaults, Run, Trial
+from storm_ros.mpc.settings import PLANNER_NODE
+from storm_ros.sim.cell import NODE_NAME as SIMULATOR_NODE
 
 CONFIG = 'config/evaluation.yaml'
 TABLE2 = 'table2'
@@ -43,8 +45,9 @@ to the ready pose, sends one goal and runs its experiment's trial duration of
 sim time. Errors are medians over the trial's last 0.5 s (the paper's "last 50
 timesteps"); "reached" counts the poses inside 1 mm and 0.1 % for 0.2 s.
 Cells give the median over a row's poses and, in brackets, the interquartile
-range; step counts are sums over the poses. Lockstep runs are deterministic,
-so the machine's speed changes the wall time of a run, not its numbers."""
+range; step counts are sums over the poses. In lockstep the machine's speed
+changes a run's wall time, not its numbers; a trial's numbers do depend on the
+trial before it in its run ("Repeats", at the end)."""
 
 
 def quartiles(values) -> tuple[float, float, float]:
@@ -145,6 +148,51 @@ def _table2_figures(runs: list[Run], figures: Path, link: str) -> list[str]:
             f'![joint velocities]({link}{names[1]})']
 
 
+REPEATS_ABOUT = """\
+The same trial (goal, planner and simulator parameters, duration) as a row of
+several experiments, at other places of their runs. The planner keeps its
+warm start and adapted noise from the trial before (`reset_on_new_goal` is
+off) and plans for the old goal during the GOAL_LEAD between the reset and
+the new goal, so repeats differ: two rows differ only by more than this."""
+
+
+def _hashable(value):
+    return tuple(_hashable(v) for v in value) if isinstance(value, (list, tuple)) else value
+
+
+def _trial_key(trial: Trial, defaults: dict) -> tuple:
+    """Return what makes two trials the same trial: goal, effective parameters, duration."""
+    planner = {**defaults[PLANNER_NODE], **trial.parameters}
+    simulator = {**defaults[SIMULATOR_NODE], **trial.simulator_parameters}
+    return (trial.position, trial.orientation, trial.duration,
+            *(tuple(sorted((k, _hashable(v)) for k, v in p.items()))
+              for p in (planner, simulator)))
+
+
+def repeat_rows(runs: list[Run]) -> list[dict]:
+    """Return, per trial run more than once, the spread of its final position error."""
+    defaults = node_defaults()
+    groups: dict[tuple, list[tuple[Trial, SegmentMetrics]]] = {}
+    for run in runs:
+        for trial, segment in zip(run.trials, run.segments):
+            groups.setdefault(_trial_key(trial, defaults), []).append((trial, segment))
+    rows = []
+    for repeats in groups.values():
+        if len(repeats) < 2:
+            continue
+        errors = np.array([s.position_error_mm for _, s in repeats])
+        first = repeats[0][0]
+        rows.append({
+            'goal': f'{first.goal_index} ({first.position[0]:.2f}, {first.position[1]:.2f}, '
+                    f'{first.position[2]:.2f})',
+            'repeats': len(repeats),
+            'reached': int(sum(np.isfinite(s.time_to_reach_s) for _, s in repeats)),
+            'position_error_mm min': float(errors.min()),
+            'median': float(np.median(errors)), 'max': float(errors.max()),
+            'rows': ', '.join(f'{t.experiment} {t.row}' for t, _ in repeats)})
+    return rows
+
+
 def render(runs: list[Run], config: dict, figures: Path, link: str = '') -> str:
     """
     Return the page of ``runs`` (markdown) and write its figures into ``figures``.
@@ -171,6 +219,10 @@ def render(runs: list[Run], config: dict, figures: Path, link: str = '') -> str:
         text += [markdown_table(ablation_rows(runs, name),
                                 ['row', 'poses', 'reached', *ABLATION_COLUMNS]), '',
                  f'![{name}]({link}ablation_{name}.png)']
+    repeats = repeat_rows(runs)
+    if repeats:
+        text += ['', '## Repeats', '', REPEATS_ABOUT, '',
+                 markdown_table(repeats, list(repeats[0]))]
     return '\n'.join(text) + '\n'
 
 

@@ -19,7 +19,9 @@ from storm_ros.bag.metrics import ReachingMetrics, SegmentMetrics
 from storm_ros.bag.reader import CellRecord
 from storm_ros.bench.timing import machine
 from storm_ros.evaluation.metrics import read_for_metrics
-from storm_ros.mpc.settings import MPPISettings
+from storm_ros.mpc.settings import MPPISettings, PLANNER_FILE, PLANNER_NODE
+from storm_ros.settings import parameter_file_values
+from storm_ros.sim.cell import NODE_NAME as SIMULATOR_NODE, PARAMETER_FILE as SIMULATOR_FILE
 import yaml
 
 TRIALS_FILE = 'trials.yaml'
@@ -48,6 +50,12 @@ class Run:
     info: dict
     trials: list[Trial]
     segments: list[SegmentMetrics]
+
+
+def node_defaults() -> dict[str, dict]:
+    """Return the parameter files' values of the nodes a trial sets (planner, simulator)."""
+    return {PLANNER_NODE: parameter_file_values(PLANNER_FILE, PLANNER_NODE),
+            SIMULATOR_NODE: parameter_file_values(SIMULATOR_FILE, SIMULATOR_NODE)}
 
 
 def run_info(command: str) -> dict:
