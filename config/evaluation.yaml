@@ -1,6 +1,8 @@
 # The paper's reaching experiments in the simulated cell (scripts/evaluate reaching).
 # Every trial starts at the ready pose (torque_controller ~/reset), sends one goal
-# and lasts trial_duration s of sim time; its metrics are storm_ros.bag.metrics'.
+# and lasts trial_duration s of sim time (an experiment may set its own); its metrics
+# are storm_ros.bag.metrics'. Each experiment's title and about text head its section
+# of docs/results.md (scripts/evaluate report).
 trial_duration: 6.0
 # Topics the evaluation records (the scene cloud is left out: it would make the
 # bag 3x larger and the metrics do not read it).
