@@ -22,7 +22,7 @@ The arm's motion is the filtered joint state taken once per control period
 """
 
 import csv
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
 import numpy as np
@@ -78,15 +78,13 @@ class SegmentMetrics:
     jerk_rad_s3: float
     latency_median_ms: float
     latency_p95_ms: float
-    window_position_errors_mm: np.ndarray = field(repr=False)
-    window_quaternion_errors_pct: np.ndarray = field(repr=False)
 
     def row(self) -> dict:
-        """Return the scalar columns (no per-step arrays)."""
-        return {k: v for k, v in asdict(self).items() if not isinstance(v, np.ndarray)}
+        """Return the columns as a dict."""
+        return asdict(self)
 
 
-COLUMNS = [f.name for f in fields(SegmentMetrics) if not f.name.startswith('window_')]
+COLUMNS = [f.name for f in fields(SegmentMetrics)]
 
 
 class ReachingMetrics:
@@ -139,9 +137,7 @@ class ReachingMetrics:
             joint_limit_steps=int(np.sum(np.any((q < self._soft_lower) |
                                                 (q > self._soft_upper), axis=1))),
             jerk_rad_s3=self._jerk(record, goal.time, end),
-            **self._latency(record, goal.time, end),
-            window_position_errors_mm=1e3 * position_error[window],
-            window_quaternion_errors_pct=quaternion_error[window])
+            **self._latency(record, goal.time, end))
 
     def _time_to_reach(self, t, position_error, quaternion_error) -> float:
         s = self.settings
