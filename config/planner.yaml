@@ -34,6 +34,9 @@ mppi_planner:
     # 0.1 s late, which in the cell grew into oscillation (docs/realtime.md). A measured
     # state this far (rad) from the commanded one (a collision, a push) re-anchors on it.
     start_tolerance: 0.02
+    # A simulator reset or a hand-guided move puts the arm this far (rad) from the plan;
+    # tracking in real time stays below about 0.15 rad even when commands come late.
+    restart_threshold: 0.5
     pose_position_weight: 150.0
     pose_orientation_weight: 20.0
     position_axis_weights: [1.0, 1.0, 1.0]

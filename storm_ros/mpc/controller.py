@@ -8,7 +8,7 @@ cost stack, and moves the mean towards their softmax-weighted average
 first acceleration, applied from the state the step planned from.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from storm_ros.control.reference import JointCommand
@@ -47,7 +47,9 @@ class Plan:
     update. best_ee_positions (k, H, 3): end-effector paths of the k <=
     BEST_ROLLOUTS cheapest rollouts (base frame, m). costs: each weighted cost
     term of the cheapest rollout summed over the horizon; total_cost: its
-    discounted total.
+    discounted total. restarted: the planner started a new episode at this
+    step; holding: it holds the pose (no goal since its start or restart)
+    (both set by storm_ros.mpc.planner).
     """
 
     time: float
@@ -61,6 +63,8 @@ class Plan:
     best_ee_positions: np.ndarray
     costs: dict[str, float]
     total_cost: float
+    restarted: bool = field(default=False, kw_only=True)
+    holding: bool = field(default=False, kw_only=True)
 
     def command(self, stamp: float) -> JointCommand:
         """
@@ -170,6 +174,10 @@ class MPPIController:
         self.costs.pose.set_goal(position, rotation)
         if changed and self.settings.reset_on_new_goal:
             self.reset()
+
+    def clear_goal(self) -> None:
+        """Forget the goal: ``step`` needs a new one."""
+        self.goal_position = self.goal_quaternion = None
 
     def _braking(self, qd0: torch.Tensor) -> torch.Tensor:
         """

@@ -64,6 +64,8 @@ class Planner:
             self.controller.costs.ball = BallCost(tray, kinematics.device, kinematics.dtype)
         self.ball = None
         self.sent = deque(maxlen=SENT_PLANS)  # recent plans as JointCommands, oldest first
+        self.holding = True  # no goal since the start or the last restart: hold the pose
+        self._new_goal = None  # (position, quaternion) of a goal given since the last step
 
     def _warm_up_kernels(self) -> None:
         """Compile the collision kernels now, not in the first plans (no-op when eager)."""
@@ -117,11 +119,25 @@ class Planner:
         position = position + velocity * (stamp - measured_at)
         ball.set_state(rotation.T @ (position - origin), rotation.T @ velocity)
 
+    def set_goal(self, position, quaternion_xyzw) -> None:
+        """Plan for an end-effector goal from the next step: position (3,) m, (x, y, z, w)."""
+        self.controller.set_goal(position, quaternion_xyzw)
+        self.holding = False
+        self._new_goal = (position, quaternion_xyzw)
+
     def restart(self) -> None:
-        """Forget the plans sent and the warm start: the clock of the stamps began again."""
+        """Start a new episode: forget the plans sent, the warm start, the ball and the goal."""
         self.controller.reset()
+        self.controller.clear_goal()
+        self.holding = True
         self.sent.clear()
         self.ball = None
+
+    def off_plan(self, stamp: float, q) -> float:
+        """Return how far (rad, largest joint) q (n,) is from what the sent plans command."""
+        if not self.sent:
+            return 0.0
+        return float(np.abs(followed(self.sent, stamp).desired(stamp)[0] - q).max())
 
     def predict(self, stamp: float, q, qd, qdd, delay: float) -> RobotState:
         """
@@ -137,8 +153,7 @@ class Planner:
             return RobotState(np.asarray(q, float), np.asarray(qd, float), np.asarray(qdd, float))
         start = stamp + delay
         commanded = followed(self.sent, start).desired(start)
-        deviation = np.abs(followed(self.sent, stamp).desired(stamp)[0] - q).max()
-        if deviation <= self.controller.settings.start_tolerance:
+        if self.off_plan(stamp, q) <= self.controller.settings.start_tolerance:
             return RobotState(*commanded)
         q, qd = integrate_followed(self.sent, q, qd, stamp, start)
         return RobotState(q, qd, commanded[2])
@@ -147,13 +162,23 @@ class Planner:
         """
         Plan from the joint state at ``stamp`` (s) for ``delay`` s later; hold the pose if no goal.
 
-        The plan starts at stamp + delay, from the predicted state (``predict``).
+        The plan starts at stamp + delay, from the predicted state (``predict``);
+        a state off the plan starts a new episode first (``restart``; the plan's
+        ``restarted``).
         """
+        restarted = self.off_plan(stamp, q) > self.controller.settings.restart_threshold
+        if restarted:
+            self.restart()
+            qdd = np.zeros_like(qdd)
+            if self._new_goal is not None:
+                self.set_goal(*self._new_goal)
+        self._new_goal = None
         state = self.predict(stamp, q, qd, qdd, delay)
         if self.controller.goal_position is None:
             self.controller.set_goal(*self.robot.ee_pose(state.q))
         start = stamp + max(delay, 0.0)
         self._start_ball(start, state.q)
         plan = self.controller.step(state, start)
+        plan.restarted, plan.holding = restarted, self.holding
         self.sent.append(plan.command(stamp))
         return plan

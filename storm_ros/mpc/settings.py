@@ -65,6 +65,10 @@ class MPPISettings:
     start_tolerance: float = setting('delay compensation: plan from the commanded state while '
                                      'the measured one is within this of it on every joint, '
                                      'else from the measured state moved on (rad)', 0.0, 10.0)
+    restart_threshold: float = setting('a state farther than this from what the sent plans '
+                                       'command, on some joint, starts a new episode: the '
+                                       'planner starts over and holds the pose until the '
+                                       'next goal (rad)', 0.0, 10.0)
     # Cost weights (paper Eq 7) and cost-term parameters.
     pose_position_weight: float = setting('alpha_p position weight of the pose cost', 0.0, 1e6)
     pose_orientation_weight: float = setting('alpha_p orientation weight of the pose cost',

@@ -69,7 +69,7 @@ def shared_layout(dof: int, max_horizon: int, max_grid_voxels: int) -> dict:
     """Return the shared-memory layout for a robot with dof joints."""
     return {
         'state': (2 + 3 * dof,), 'start': (1 + 2 * dof,),
-        'qdd': (dof,), 'horizon': (1,), 'step_times': (max_horizon,),
+        'qdd': (dof,), 'horizon': (1,), 'episode': (2,), 'step_times': (max_horizon,),
         'mean_q': (max_horizon, dof), 'mean_qd': (max_horizon, dof),
         'mean_qdd': (max_horizon, dof), 'best_ee': (BEST_ROLLOUTS, max_horizon, 3),
         'costs': (len(COST_TERMS) + 1,), 'grid_header': (7,), 'grid': (max_grid_voxels,),
@@ -131,7 +131,7 @@ class PlannerWorker:
             return self._seq
 
     def restart(self) -> None:
-        """Start the optimiser afresh before the next step (``Planner.restart``)."""
+        """Start a new episode before the next step (``Planner.restart``)."""
         self._send(('restart',))
 
     def set_goal(self, position, quaternion_xyzw) -> None:
@@ -205,7 +205,8 @@ class PlannerWorker:
             mean_q=s['mean_q'][:h].copy(), mean_qd=s['mean_qd'][:h].copy(),
             mean_qdd=s['mean_qdd'][:h].copy(), best_ee_positions=s['best_ee'][:, :h].copy(),
             costs={name: float(v) for name, v in zip(COST_TERMS, costs) if not np.isnan(v)},
-            total_cost=float(costs[-1]), compute_time=compute_time, settings_version=version)
+            total_cost=float(costs[-1]), restarted=bool(s['episode'][0]),
+            holding=bool(s['episode'][1]), compute_time=compute_time, settings_version=version)
 
     def close(self, timeout: float = 5.0) -> None:
         """Stop the process and release the shared memory."""
@@ -260,7 +261,7 @@ def _worker_main(pipe, memory_name, layout, settings_cls, settings_values, colli
 def _handle(planner, shared, message, settings_cls, collision_cls, version):
     kind = message[0]
     if kind == 'goal':
-        planner.controller.set_goal(message[1], message[2])
+        planner.set_goal(message[1], message[2])
         return None
     if kind == 'ball':
         planner.set_ball(*message[1:])
@@ -295,6 +296,7 @@ def _write_plan(shared, plan) -> None:
     shared['start'][:] = np.concatenate([[plan.time], plan.q, plan.qd])
     shared['qdd'][:] = plan.qdd
     shared['horizon'][0] = h
+    shared['episode'][:] = plan.restarted, plan.holding
     shared['step_times'][:h] = plan.step_times
     shared['mean_q'][:h] = plan.mean_q
     shared['mean_qd'][:h] = plan.mean_qd

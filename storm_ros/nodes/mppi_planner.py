@@ -13,7 +13,10 @@ other at once; until the first goal the arm holds its pose. Without a filtered
 state for stale_state_timeout the node stops commanding (the controller's watchdog
 brakes) and says so; it resumes by itself. When the clock goes back (the
 simulator restarted) the node forgets the ticks, latencies and plans of the old
-run, drops a plan still in flight, and the worker starts its optimiser afresh.
+run, drops a plan still in flight, and the worker starts a new episode: its
+optimiser afresh, the pose held until the next goal. A joint state more than
+restart_threshold from the plan (the arm reset or moved) starts a new episode
+as well (storm_ros.mpc.planner), logged once.
 
 Ball positions on /ball/position (geometry_msgs/PointStamped, base frame, the
 balance task's 30 Hz perception) feed a constant-velocity Kalman filter
@@ -143,6 +146,7 @@ class MPPIPlannerNode(Node):
         self._lock = threading.Lock()
         self._goal = None
         self._goal_applied_at = None  # stamp (s) of the first state planned for self._goal
+        self._goal_after = 0  # seq of the last plan asked for before self._goal was sent
         self._goals = GoalSchedule()
         self._last_q = None
         self._compute_times = deque(maxlen=200)
@@ -193,6 +197,7 @@ class MPPIPlannerNode(Node):
     def _on_clock_reset(self, _before: float, _after: float) -> None:
         with self._lock:
             self._forget_clock_run()
+            self._goal = self._goal_applied_at = None  # the worker's restart drops it too
             self._discard_through = self.worker.last_request
         self.ball_tracker.reset()
         self.worker.restart()
@@ -249,6 +254,7 @@ class MPPIPlannerNode(Node):
         position, quaternion = goal
         with self._lock:
             self._goal, self._goal_applied_at = goal, stamp
+            self._goal_after = self.worker.last_request
         self.worker.set_goal(position, quaternion)
         self.reporter.log('new goal', f'new goal from {stamp:.3f} s: position '
                           f'{np.round(position, 4).tolist()}, orientation '
@@ -381,7 +387,15 @@ class MPPIPlannerNode(Node):
                 return
         if self.options.current.adaptive_particles and self.governor.update(plan.compute_time):
             self.worker.update_settings(settings=self._worker_settings())
+        if plan.restarted:
+            self.reporter.count('new episodes')
+            self.reporter.log('new episode', 'joint state more than restart_threshold from the '
+                              'plan (arm reset or moved): optimiser restarted, '
+                              + ('holding the pose until the next goal' if plan.holding
+                                 else 'planning for the goal given since'))
         with self._lock:
+            if plan.holding and plan.seq > self._goal_after:
+                self._goal = self._goal_applied_at = None
             self._last_qdd = plan.qdd
             self._last_plan = plan
             self._compute_times.append(plan.compute_time)
@@ -470,7 +484,7 @@ class MPPIPlannerNode(Node):
             applied = dict(self._settings_applied_at)
             q = self._last_q
             scene_ages = np.array(self._scene_ages) * 1e3
-        status = 'holding (no goal yet)' if goal is None else 'tracking goal'
+        status = 'holding (no goal)' if goal is None else 'tracking goal'
         level = DiagnosticStatus.OK
         if stale:
             status, level = 'stale joint state: not commanding', DiagnosticStatus.WARN

@@ -14,6 +14,10 @@ ball at rest at a random offset on the tray (Ball.initial_offset), and
 Gaussian noise, base frame). Contacts of the tray and the ball are not robot
 contacts.
 
+Every reset starts the measurement and camera noise over from ``noise_seed``,
+so an episode sees the same noise wherever it falls in a run; the ball's
+offsets come from a stream of their own that runs on across resets.
+
 Moving obstacles (Scene.moving_obstacles) follow their script in the time
 elapsed since the last reset (``motion_origin``); their contacts with the arm
 count as obstacle contacts.
@@ -96,7 +100,8 @@ class Simulator:
         self.settings = settings
         self.model = build_model(robot, scene, settings.rotor_inertia)
         self.data = mujoco.MjData(self.model)
-        self.rng = np.random.default_rng(settings.noise_seed)
+        self.rng = np.random.default_rng(settings.noise_seed)  # measurement and camera noise
+        self._ball_rng = np.random.default_rng(settings.noise_seed)
         self._task_geom = self.model.geom_group == TASK_GEOM_GROUP
         self._robot_geom = ((self.model.geom_bodyid > 0) & ~self._task_geom
                             & (self.model.geom_group != MOVING_GEOM_GROUP))
@@ -152,6 +157,8 @@ class Simulator:
         if q.shape != (self.robot.dof,) or not self.robot.limits.within_position(q):
             raise ValueError(f'reset configuration {q} is not {self.robot.dof} in-limit values')
         mujoco.mj_resetData(self.model, self.data)
+        self.rng.bit_generator.state = np.random.default_rng(
+            self.settings.noise_seed).bit_generator.state
         self.data.qpos[self._arm] = q
         if self.scene.ball is not None:
             mujoco.mj_kinematics(self.model, self.data)
@@ -197,8 +204,8 @@ class Simulator:
     def _place_ball(self) -> None:
         """Put the ball at rest on the tray, at a random offset from its centre."""
         ball = self.scene.ball
-        distance = self.rng.uniform(*ball.initial_offset)
-        angle = self.rng.uniform(0.0, 2 * np.pi)
+        distance = self._ball_rng.uniform(*ball.initial_offset)
+        angle = self._ball_rng.uniform(0.0, 2 * np.pi)
         rotation, origin = self.tray_pose()
         local = np.array([distance * np.cos(angle), distance * np.sin(angle), ball.radius])
         address = self._ball_qpos
