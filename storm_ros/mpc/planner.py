@@ -120,7 +120,15 @@ class Planner:
         ball.set_state(rotation.T @ (position - origin), rotation.T @ velocity)
 
     def set_goal(self, position, quaternion_xyzw) -> None:
-        """Plan for an end-effector goal from the next step: position (3,) m, (x, y, z, w)."""
+        """
+        Plan for an end-effector goal from the next step: position (3,) m, (x, y, z, w).
+
+        The first goal after a hold starts the optimiser afresh (no warm start,
+        initial noise), as after a restart: the hold's adapted noise says
+        nothing about the move to come.
+        """
+        if self.holding:
+            self.controller.reset()
         self.controller.set_goal(position, quaternion_xyzw)
         self.holding = False
         self._new_goal = (position, quaternion_xyzw)
