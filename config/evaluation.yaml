@@ -226,6 +226,7 @@ ablations:
     goals: paper_poses
     trial_duration: 10.0
     rows:
+      - {label: random signs, parameters: {flip_signs: true}}
       - {label: 1000 particles, parameters: {num_particles: 1000}}
       - {label: axis_angle norm, parameters: {pose_norm: axis_angle}}
 # The moving obstacle (scripts/evaluate moving; scene config/scene_moving.yaml, node

@@ -154,13 +154,14 @@ class MPPIController:
             self.std = torch.full_like(self.std, settings.noise_std)
 
     def reset(self) -> None:
-        """Forget the optimiser state: zero mean, initial noise, no warm start."""
+        """Forget the optimiser state: zero mean, initial noise, no warm start, sampler afresh."""
         h, n = self.settings.horizon, self.robot.dof
         self.mean = torch.zeros(h, n, dtype=self.dtype, device=self.device)
         self.best = self.mean.clone()
         self.std = torch.full((n,), self.settings.noise_std, dtype=self.dtype,
                               device=self.device)
         self._last_time = None
+        self.sampler.restart()
 
     def set_goal(self, position, quaternion_xyzw) -> None:
         """Set the end-effector goal: position (3,) m, quaternion (x, y, z, w), base frame."""

@@ -87,6 +87,11 @@ class NoiseSampler:
         self._cache: dict[tuple[int, int], torch.Tensor] = {}
         self._draws = 0
 
+    def restart(self) -> None:
+        """Draw from the beginning again: the first fresh set, the first signs."""
+        self._signs.manual_seed(self.seed)
+        self._draws = 0
+
     def _draw(self, count: int, horizon: int, seed: int) -> np.ndarray:
         if self.kind == 'halton_bspline':
             return halton_bspline(count, horizon, self.dof, self.knot_scale, seed)
