@@ -34,8 +34,10 @@ mppi_planner:
     # 0.1 s late, which in the cell grew into oscillation (docs/realtime.md). A measured
     # state this far (rad) from the commanded one (a collision, a push) re-anchors on it.
     start_tolerance: 0.02
-    # A simulator reset or a hand-guided move puts the arm this far (rad) from the plan;
-    # tracking in real time stays below about 0.15 rad even when commands come late.
+    # A state this far (rad) from what the plans command starts a new episode (a reset,
+    # a hand-guided move). Each plan starts from a measured state, so a late or dropped
+    # command leaves the arm at most one planning period behind: 0.26 rad at the fastest
+    # joint limit (2.61 rad/s) over 0.1 s.
     restart_threshold: 0.5
     pose_position_weight: 150.0
     pose_orientation_weight: 20.0

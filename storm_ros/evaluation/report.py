@@ -150,10 +150,9 @@ def _table2_figures(runs: list[Run], figures: Path, link: str) -> list[str]:
 
 REPEATS_ABOUT = """\
 The same trial (goal, planner and simulator parameters, duration) as a row of
-several experiments, at other places of their runs. The planner keeps its
-warm start and adapted noise from the trial before (`reset_on_new_goal` is
-off) and plans for the old goal during the GOAL_LEAD between the reset and
-the new goal, so repeats differ: two rows differ only by more than this."""
+several experiments, at other places of their runs. Each reset starts a new
+episode (planner and simulator noise start over, docs/lockstep.md), so
+repeats agree to about 0.01 mm: two rows differ only by more than this."""
 
 
 def _hashable(value):
