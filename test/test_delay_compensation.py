@@ -11,13 +11,14 @@ from storm_ros.mpc.settings import CollisionSettings, MPPISettings
 
 
 def test_delay_settings():
-    assert parse_delay('auto') is None and parse_delay('off') == 0.0
+    assert parse_delay('auto') == 'auto' and parse_delay(' OFF') == 'off'
     assert parse_delay(' 0.06 ') == pytest.approx(0.06)
     for bad in ('soon', '-0.1', '2'):
         with pytest.raises(ValueError, match='delay_compensation'):
             parse_delay(bad)
     estimator = DelayEstimator(window=10, percentile=90)
     assert estimator.delay('auto') == 0.0, 'nothing measured yet'
+    assert estimator.delay('off') is None
     for latency in [0.02] * 5 + [0.0601] * 5:
         estimator.add(latency)
     assert estimator.delay('auto') == pytest.approx(0.061), 'p90, whole milliseconds'

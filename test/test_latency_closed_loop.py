@@ -22,7 +22,7 @@ the path is free)."""
 SECONDS = 4.0
 
 
-def reach(robot, goal, latency: float, delay: float) -> dict:
+def reach(robot, goal, latency: float, delay: float | None) -> dict:
     """Run SECONDS of closed loop; return the EE distance to the goal per tick and counters."""
     settings = dataclasses.replace(MPPISettings.defaults(), num_particles=200)
     collision = dataclasses.replace(CollisionSettings.defaults(), self_collision_model='none',
@@ -59,7 +59,7 @@ def test_compensated_delay_reaches_the_goal(robot, one_thread, latency):
 
 
 def test_without_compensation_a_latency_of_120_ms_fails(robot, one_thread):
-    run = reach(robot, GOAL, 0.12, delay=0.0)
+    run = reach(robot, GOAL, 0.12, delay=None)
     print(f'uncompensated: final {1e3 * run["distance"][-1]:.1f} mm, {run["rejected"]} '
           f'commands rejected, {run["limit_violation"]} steps beyond the limits, start error '
           f'median {1e3 * np.median(run["start_errors"]):.1f} mm')

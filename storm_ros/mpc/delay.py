@@ -3,11 +3,12 @@ The start delay of a plan: how long after its state's stamp the command takes ef
 
 The planner plans for that moment (storm_ros.mpc.planner.Planner.predict), so
 a command that arrives late still starts where the arm will be. The delay is
-a fixed number of seconds, 'off' (0), or 'auto': a high percentile of the
-recently measured state-to-command latencies (ROS clock at publication minus
-the state's stamp), rounded up to whole milliseconds and capped at
-``MAX_AUTO_DELAY``. In lockstep the measured latency is zero, so 'auto' plans
-from the state itself there.
+a fixed number of seconds, or 'auto': a high percentile of the recently
+measured state-to-command latencies (ROS clock at publication minus the
+state's stamp), rounded up to whole milliseconds and capped at
+``MAX_AUTO_DELAY`` (zero in lockstep, where the plan then starts from what the
+sent plans command at the stamp). 'off' (None here) plans from the measured
+state at its stamp, as a planner without compensation does.
 """
 
 from collections import deque
@@ -18,13 +19,11 @@ MAX_AUTO_DELAY = 0.2
 """Longest automatic delay (s): beyond it the plan's start would be a guess."""
 
 
-def parse_delay(text: str) -> float | None:
-    """Return the fixed delay (s) of a setting, None for 'auto'; ValueError if unusable."""
+def parse_delay(text: str) -> float | str:
+    """Return the fixed delay (s) of a setting, or AUTO or OFF; ValueError if unusable."""
     text = str(text).strip().lower()
-    if text == AUTO:
-        return None
-    if text == OFF:
-        return 0.0
+    if text in (AUTO, OFF):
+        return text
     try:
         seconds = float(text)
     except ValueError:
@@ -55,10 +54,12 @@ class DelayEstimator:
         """Record one measured state-to-command latency (s)."""
         self._latencies.append(max(float(latency), 0.0))
 
-    def delay(self, setting: str) -> float:
-        """Return the seconds to plan ahead under ``setting`` ('auto', 'off' or seconds)."""
+    def delay(self, setting: str) -> float | None:
+        """Return the seconds to plan ahead under ``setting`` ('auto', seconds); 'off': None."""
         fixed = parse_delay(setting)
-        if fixed is not None:
+        if fixed == OFF:
+            return None
+        if fixed != AUTO:
             return fixed
         if not self._latencies:
             return 0.0

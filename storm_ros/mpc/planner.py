@@ -11,11 +11,14 @@ ball rollouts (storm_ros.mpc.costs.ball); an estimate older than
 ``ball_timeout`` pauses the ball term.
 
 Delay compensation (released STORM's ``predict_next_state``): asked to plan
-for ``delay`` s after the state's stamp, the step starts from the state that
-the trajectories being executed (its own recent plans, each taking over at
-its first point, as the torque controller follows them) command for that
-moment, so the new plan takes over without a jump; a measured state far from
-the commanded one is moved on to that moment with their accelerations instead.
+for ``delay`` s after the state's stamp (0 included), the step starts from
+the state that the trajectories being executed (its own recent plans, each
+taking over at its first point, as the torque controller follows them)
+command for that moment, so the new plan takes over without a jump and the
+measurement noise stays out of the commands (the torque law closes the loop
+on the tracking error); a measured state far from the commanded one is moved
+on to that moment with their accelerations instead. Without compensation
+(delay None) the plan starts from the measured state.
 """
 
 from collections import deque
@@ -147,17 +150,17 @@ class Planner:
             return 0.0
         return float(np.abs(followed(self.sent, stamp).desired(stamp)[0] - q).max())
 
-    def predict(self, stamp: float, q, qd, qdd, delay: float) -> RobotState:
+    def predict(self, stamp: float, q, qd, qdd, delay: float | None) -> RobotState:
         """
         Return the start state (n,) each for stamp + delay (s) from the one at ``stamp``.
 
         The state the plans sent so far command at stamp + delay, as the
         controller follows them, while the measured q is within
         ``start_tolerance`` of what they command at ``stamp``; else the
-        measured (q, qd) moved on with their accelerations. With no plan yet
-        or no delay, the state itself.
+        measured (q, qd) moved on with their accelerations. With no plan yet,
+        or with delay None (compensation off), the state itself.
         """
-        if delay <= 0 or not self.sent:
+        if delay is None or not self.sent:
             return RobotState(np.asarray(q, float), np.asarray(qd, float), np.asarray(qdd, float))
         start = stamp + delay
         commanded = followed(self.sent, start).desired(start)
@@ -166,7 +169,7 @@ class Planner:
         q, qd = integrate_followed(self.sent, q, qd, stamp, start)
         return RobotState(q, qd, commanded[2])
 
-    def step(self, stamp: float, q, qd, qdd, delay: float = 0.0) -> Plan:
+    def step(self, stamp: float, q, qd, qdd, delay: float | None = 0.0) -> Plan:
         """
         Plan from the joint state at ``stamp`` (s) for ``delay`` s later; hold the pose if no goal.
 
@@ -184,7 +187,7 @@ class Planner:
         state = self.predict(stamp, q, qd, qdd, delay)
         if self.controller.goal_position is None:
             self.controller.set_goal(*self.robot.ee_pose(state.q))
-        start = stamp + max(delay, 0.0)
+        start = stamp + (delay or 0.0)
         self._start_ball(start, state.q)
         plan = self.controller.step(state, start)
         plan.restarted, plan.holding = restarted, self.holding

@@ -165,14 +165,15 @@ class PlannerWorker:
         self.shared['grid_header'][:] = [*grid.distances.shape, *grid.lower, grid.resolution]
         self._send(('scene', grid.occupied))
 
-    def request(self, stamp: float, q, qd, qdd, delay: float = 0.0) -> int | None:
-        """Ask for a plan from this state for ``delay`` s later; return its seq (None: busy)."""
+    def request(self, stamp: float, q, qd, qdd, delay: float | None = 0.0) -> int | None:
+        """Ask for a plan from this state for ``delay`` s later (None: off); return its seq."""
         with self._lock:
             if self.busy_with is not None:
                 return None
             self._seq += 1
             self.busy_with = self._seq
-        self.shared['state'][:] = np.concatenate([[stamp, delay], q, qd, qdd])
+        self.shared['state'][:] = np.concatenate([[stamp, np.nan if delay is None else delay],
+                                                  q, qd, qdd])
         self._send(('step', self._seq))
         return self._seq
 
@@ -284,8 +285,9 @@ def _handle(planner, shared, message, settings_cls, collision_cls, version):
         state = shared['state']
         n = (len(state) - 2) // 3
         start = time.perf_counter()
+        delay = None if np.isnan(state[1]) else float(state[1])
         plan = planner.step(float(state[0]), state[2:2 + n], state[2 + n:2 + 2 * n],
-                            state[2 + 2 * n:], float(state[1]))
+                            state[2 + 2 * n:], delay)
         _write_plan(shared, plan)
         return ('plan', message[1], time.perf_counter() - start, version[0])
     raise ValueError(f'unknown message {kind!r}')

@@ -503,7 +503,7 @@ class MPPIPlannerNode(Node):
             values['settings_accepted_at'] = f'{accepted.get(version, 0.0):.3f}'
             values['settings_applied_at'] = f'{applied.get(version, 0.0):.3f}'
         values['pose_position_weight'] = str(self.mppi.current.pose_position_weight)
-        values['start_delay_ms'] = f'{1e3 * self._delay:.1f}'
+        values['start_delay_ms'] = 'off' if self._delay is None else f'{1e3 * self._delay:.1f}'
         values['particles_in_use'] = str(self._worker_settings().num_particles)
         if applied_at is not None:
             values['goal_applied_at'] = f'{applied_at:.3f}'
