@@ -65,3 +65,13 @@ def test_without_compensation_a_latency_of_120_ms_fails(robot, one_thread):
           f'median {1e3 * np.median(run["start_errors"]):.1f} mm')
     assert run['distance'][-1] > 0.05, 'far from the goal'
     assert run['rejected'] > 0 or run['limit_violation'] > 0
+
+
+def test_plans_from_the_commanded_state_keep_the_measurement_noise_out(robot, one_thread):
+    # No latency, as in lockstep: delay 0 starts each plan where the plans sent put the arm,
+    # None from the measured state, whose noise (raw here: no filter) every command copies.
+    commanded, measured = (reach(robot, GOAL, 0.0, delay=delay) for delay in (0.0, None))
+    print(f'final error from the commanded state {1e3 * commanded["distance"][-1]:.2f} mm, '
+          f'from the measured state {1e3 * measured["distance"][-1]:.2f} mm')
+    assert commanded['distance'][-1] < 2e-3
+    assert measured['distance'][-1] > 3 * commanded['distance'][-1]
