@@ -150,16 +150,16 @@ ablations:
   stopping:
     title: 'Stopping options'
     about: >-
-      The six hard poses with the defaults, random noise signs (`flip_signs`),
-      coast-then-brake particles (`braking_delays` 0.1 and 0.2 s at half the
-      limits) and both.
+      The six hard poses with the defaults (random noise signs), the fixed noise set
+      without them (`flip_signs` off, the default until 2026-12-17), coast-then-brake
+      particles (`braking_delays` 0.1 and 0.2 s at half the limits) and both options.
     goals: hard_poses
     rows:
       - {label: defaults, parameters: {}}
-      - {label: flips, parameters: {flip_signs: true}}
+      - {label: fixed signs, parameters: {flip_signs: false}}
       - {label: brake, parameters: &braking {braking_delays: [0.1, 0.2],
                                               braking_acceleration_fraction: 0.5}}
-      - {label: both, parameters: {<<: *braking, flip_signs: true}}
+      - {label: brake fixed signs, parameters: {<<: *braking, flip_signs: false}}
   stop_acceleration_fraction:
     title: "Acceleration of Eq 2's stop bound"
     about: >-
@@ -217,16 +217,17 @@ ablations:
   # angles: in the kinematic harness, the default's chord norm is flat near a half turn
   # and 500 particles leave some of these goals in local minima of the orientation.
   paper_poses_options:
-    title: 'Table 2 goals: 1000 particles, axis-angle pose norm'
+    title: 'Table 2 goals: fixed noise signs, 1000 particles, axis-angle pose norm'
     about: >-
-      Table 2's ten goals, trials of 10 s, with 1000 particles instead of the default
-      500, and with `pose_norm: axis_angle` (linear in the angle between each tool axis
-      and the goal's, where the default `linear` is linear in their chord); compare with
-      Table 2's rows.
+      Table 2's ten goals, trials of 10 s, with the fixed noise set used as it is
+      (`flip_signs` off, the default until 2026-12-17), with 1000 particles instead of
+      the default 500, and with `pose_norm: axis_angle` (linear in the angle between
+      each tool axis and the goal's, where the default `linear` is linear in their
+      chord); compare with Table 2's rows.
     goals: paper_poses
     trial_duration: 10.0
     rows:
-      - {label: random signs, parameters: {flip_signs: true}}
+      - {label: fixed signs, parameters: {flip_signs: false}}
       - {label: 1000 particles, parameters: {num_particles: 1000}}
       - {label: axis_angle norm, parameters: {pose_norm: axis_angle}}
 # The moving obstacle (scripts/evaluate moving; scene config/scene_moving.yaml, node

@@ -13,8 +13,11 @@ mppi_planner:
     bspline_fraction: 0.6
     knot_scale: 4
     comb_coefficients: [0.3, 0.4, 0.3]
+    # One fixed noise set (released STORM) with random signs per sequence and joint every
+    # iteration: with the same directions every iteration the mean stalled 1-9 mm short
+    # of 6 of the 10 Table 2 goals; with fresh signs all 10 reached, 0.37 mm (docs/decisions.md).
     fixed_samples: true
-    flip_signs: false
+    flip_signs: true
     seed: 0
     zero_acceleration_particles: 2
     braking_delays: [0.0]
