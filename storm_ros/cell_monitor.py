@@ -165,6 +165,11 @@ class CellMonitor:
                     and self.subscribers('/goal_pose') >= goal_subscribers)
         self.wait_for(ready, timeout, 'the planner to start')
 
+    def wait_for_scene(self, timeout: float) -> None:
+        """Wait until the planner has built its scene grid from a cloud (wall s)."""
+        self.wait_for(lambda: int(self.status_values('/mppi_planner').get('scene clouds', 0)) > 0,
+                      timeout, "the planner's scene grid")
+
     def send_goal(self, position, orientation, frame_id: str = 'panda_link0',
                   stamp: float = 0.0) -> None:
         """Publish a goal; one stamped ahead of the clock takes effect at its stamp (s)."""

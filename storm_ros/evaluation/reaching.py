@@ -78,6 +78,9 @@ class CellSession:
 
     def start(self) -> None:
         self.monitor.wait_until_ready(timeout=300.0, cell=self.cell)
+        # The static scene is captured once; a grid that came in during the first trial
+        # would make that trial differ from the same one later in the run.
+        self.monitor.wait_for_scene(timeout=60.0)
 
     def _set(self, node: str, parameters: dict) -> None:
         """Give ``node`` these parameters, and its defaults back for those set before."""
