@@ -70,6 +70,8 @@ def test_flipped_signs_keep_the_fixed_samples_per_joint():
         signs = flipped / fixed
         torch.testing.assert_close(signs, signs[:, :1].expand_as(signs))
         assert set(signs[:, 0].flatten().tolist()) == {-1.0, 1.0}
+    flipping.restart()
+    assert torch.equal(flipping.sample(200, 30), first), 'a restart draws the first signs again'
 
 
 def test_default_schedule_matches_released_storm():
