@@ -46,8 +46,9 @@ sim time. Errors are medians over the trial's last 0.5 s (the paper's "last 50
 timesteps"); "reached" counts the poses inside 1 mm and 0.1 % for 0.2 s.
 Cells give the median over a row's poses and, in brackets, the interquartile
 range; step counts are sums over the poses. In lockstep the machine's speed
-changes a run's wall time, not its numbers; a trial's numbers do depend on the
-trial before it in its run ("Repeats", at the end)."""
+changes a run's wall time, not its numbers. Each reset starts a new episode,
+so a trial's numbers do not depend on where it falls in its run ("Repeats",
+at the end)."""
 
 
 def quartiles(values) -> tuple[float, float, float]:
