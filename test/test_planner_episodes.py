@@ -36,7 +36,7 @@ def run_episode(planner, cell, goal, seconds: float) -> list:
     period = planner.controller.settings.control_period
     qdd, positions = np.zeros(cell.robot.dof), []
     for tick in range(round((HOLD + seconds) / period)):
-        if tick == round(HOLD / period) and goal is not None:
+        if tick == round(HOLD / period):
             planner.set_goal(goal['position'], goal['orientation'])
         stamp = cell.time
         q, qd = cell.simulator.measure()
