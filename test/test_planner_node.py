@@ -1,16 +1,19 @@
 """mppi_planner node alone in a subprocess, talked to over DDS."""
 
+import time
+
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 import numpy as np
 from ros_harness import fresh_domain_id, TestPeer as Peer
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from storm_ros.cell import NodeProcess
 from storm_ros.demo import load_goals
 from storm_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC
 from storm_ros.nodes.messages import (
     arrays_to_pose, make_joint_state, seconds_to_stamp, stamp_to_seconds)
-from storm_ros.nodes.qos import SENSOR
+from storm_ros.nodes.qos import RELIABLE, SENSOR
 from trajectory_msgs.msg import JointTrajectory
 
 
@@ -60,6 +63,13 @@ def test_a_state_far_off_the_plan_starts_a_new_episode_that_holds(robot):
     def controller_status():
         return next((v for k, v in statuses.items() if k.endswith('/controller')), {})
 
+    def publish_until(q, status: str) -> bool:
+        """Publish states at q until the planner reports ``status`` (a gap may read stale)."""
+        end = time.monotonic() + 10.0
+        while controller_status().get('status') != status and time.monotonic() < end:
+            publish_states(q, 0.1)
+        return controller_status().get('status') == status
+
     try:
         states = peer.node.create_publisher(JointState, '/storm/joint_states_filtered', SENSOR)
         goals = peer.node.create_publisher(PoseStamped, '/goal_pose', 10)
@@ -73,13 +83,58 @@ def test_a_state_far_off_the_plan_starts_a_new_episode_that_holds(robot):
         msg.pose = arrays_to_pose(goal['position'], goal['orientation'])
         goals.publish(msg)
         publish_states(robot.ready, 1.5)
-        assert controller_status().get('status') == 'tracking goal', statuses
-        publish_states(robot.ready + 0.6 * np.eye(robot.dof)[3], 1.5)
+        assert publish_until(robot.ready, 'tracking goal'), statuses
+        moved = robot.ready + 0.6 * np.eye(robot.dof)[3]
+        publish_states(moved, 1.5)
+        assert publish_until(moved, 'holding (no goal)'), statuses
         lines = [line for line in process.output().splitlines() if 'optimiser restarted' in line]
         assert len(lines) == 1 and 'holding the pose until the next goal' in lines[0], lines
-        assert controller_status().get('status') == 'holding (no goal)', statuses
         assert next(v for k, v in statuses.items() if k.endswith('mppi_planner'))[
             'new episodes'] == '1'
+        assert process.alive()
+    finally:
+        peer.close()
+        process.stop()
+
+
+def test_a_fresh_state_after_a_gap_is_commanded_while_the_clock_stands(robot):
+    """
+    Lockstep after an input gap: the clock stands until a command comes.
+
+    The gap makes the planner stale. The state that ends it comes while the
+    simulator's clock stands (it waits for the command of that state and
+    re-sends it); the planner must command it without waiting for the clock.
+    """
+    domain = fresh_domain_id()
+    process = NodeProcess('mppi_planner', domain, {'use_sim_time': True})
+    peer = Peer(domain)
+    commands = []
+    try:
+        clock = peer.node.create_publisher(Clock, '/clock', RELIABLE)
+        states = peer.node.create_publisher(JointState, '/storm/joint_states_filtered', SENSOR)
+        peer.node.create_subscription(
+            JointTrajectory, '/storm/command',
+            lambda msg: commands.append(stamp_to_seconds(msg.header.stamp)), RELIABLE)
+        peer.wait_for(lambda: 'mppi_planner ready' in process.output(), 120.0, 'ready')
+        peer.wait_for(lambda: states.get_subscription_count() > 0, 30.0, 'the planner')
+
+        def tick(t: float, with_state: bool) -> None:
+            clock.publish(Clock(clock=seconds_to_stamp(t)))
+            if with_state:
+                states.publish(make_joint_state(robot.joint_names, seconds_to_stamp(t),
+                                                robot.ready, np.zeros(robot.dof)))
+            peer.spin_for(0.05)
+
+        for k in range(20):
+            tick(1.0 + 0.01 * k, True)
+        peer.wait_for(lambda: commands, 30.0, 'commands')
+        for k in range(21):  # the input stops, the clock runs on to 1.4 s
+            tick(1.2 + 0.01 * k, False)
+        peer.wait_for(lambda: 'commands stopped' in process.output(), 30.0, 'staleness')
+        peer.spin_for(0.5)  # every timer due by 1.4 s has fired
+        for _ in range(40):  # the clock stands; the state of its tick is re-sent
+            tick(1.4, True)
+        assert 1.4 in commands, (commands[-5:], process.output())
         assert process.alive()
     finally:
         peer.close()

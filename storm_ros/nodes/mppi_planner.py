@@ -11,7 +11,8 @@ later than the newest state takes effect with the first state stamped at or
 after it (storm_ros.mpc.goal.GoalSchedule: reproducible lockstep runs), any
 other at once; until the first goal the arm holds its pose. Without a filtered
 state for stale_state_timeout the node stops commanding (the controller's watchdog
-brakes) and says so; it resumes by itself. When the clock goes back (the
+brakes) and says so; it resumes with the first fresh state
+(storm_ros.mpc.stale_state). When the clock goes back (the
 simulator restarted) the node forgets the ticks, latencies and plans of the old
 run, drops a plan still in flight, and the worker starts a new episode: its
 optimiser afresh, the pose held until the next goal. A joint state more than
@@ -51,6 +52,7 @@ from storm_ros.mpc.goal import (
 from storm_ros.mpc.governor import ParticleGovernor
 from storm_ros.mpc.settings import (
     CollisionSettings, MPPISettings, PLANNER_FILE, PLANNER_NODE)
+from storm_ros.mpc.stale_state import StaleStateWatch
 from storm_ros.mpc.worker import PlannerWorker
 from storm_ros.nodes.cdr import encode_pose_stamped, JointStateDecoder
 from storm_ros.nodes.clock_reset import on_clock_reset
@@ -158,6 +160,7 @@ class MPPIPlannerNode(Node):
         self._clock_mismatch_told = False
         self._running = True
         self._discard_through = 0  # plans up to this seq were asked for on an old clock run
+        self._state_watch = StaleStateWatch(lambda: self.get_clock().now().nanoseconds * 1e-9)
         self._forget_clock_run()
         self._clock_reset = on_clock_reset(self, self._on_clock_reset)
 
@@ -181,7 +184,7 @@ class MPPIPlannerNode(Node):
     def _forget_clock_run(self) -> None:
         """Reset what is stamped on the ROS clock (caller holds the lock, or in __init__)."""
         self._next_tick = -math.inf
-        self._last_state_stamp = None
+        self._state_watch.clear()
         self._overrun_tick = None
         self._waiting_state = None  # the newest state of a tick the busy worker could not take
         self._last_qdd = np.zeros(self.robot.dof)
@@ -191,7 +194,6 @@ class MPPIPlannerNode(Node):
         self._delay = 0.0
         self._last_plan = None
         self._last_markers = -math.inf
-        self._stale = False
         self._goals.waiting = None  # its stamp was on the old run's clock
 
     def _on_clock_reset(self, _before: float, _after: float) -> None:
@@ -223,7 +225,7 @@ class MPPIPlannerNode(Node):
     def _accepted(self, version: int) -> None:
         """Note the stamp of the latest state (s) when settings ``version`` was accepted."""
         with self._lock:
-            self._settings_accepted_at[version] = self._last_state_stamp or 0.0
+            self._settings_accepted_at[version] = self._state_watch.last or 0.0
 
     def _on_goal(self, msg: PoseStamped) -> None:
         options = self.options.current
@@ -237,7 +239,7 @@ class MPPIPlannerNode(Node):
             self.reporter.fault(f'goal {kind}', f'goal refused, keeping the previous one: {exc}')
             return
         with self._lock:
-            newest = self._last_state_stamp
+            newest = self._state_watch.last
             when = self._goals.offer(stamp, goal, newest)
         self.reporter.count('goals accepted')
         if when == GOAL_WAITS:
@@ -273,15 +275,18 @@ class MPPIPlannerNode(Node):
             return
         stamp = msg.stamp
         with self._lock:
-            self._last_state_stamp = stamp
+            back = self._state_watch.heard(stamp, self.options.current.stale_state_timeout)
+            stale = self._state_watch.stale
             tick = self._next_tick
-            if stamp + 1e-6 < tick:
-                plan = self._last_plan
-                if plan is not None and abs(plan.state_stamp - stamp) < 1e-6 and not self._stale:
-                    # The lockstep simulator re-sends a tick's state while it waits:
-                    # the command for it may have been lost, send it again.
-                    self.command_publisher.publish(self._command(plan))
-                return
+            plan = self._last_plan
+        if back:
+            self._log_fresh()
+        if stamp + 1e-6 < tick:
+            if plan is not None and abs(plan.state_stamp - stamp) < 1e-6 and not stale:
+                # The lockstep simulator re-sends a tick's state while it waits:
+                # the command for it may have been lost, send it again.
+                self.command_publisher.publish(self._command(plan))
+            return
         if self.worker.busy_with is not None:
             self._overrun(tick, data)
             return
@@ -354,8 +359,8 @@ class MPPIPlannerNode(Node):
                                         settings.scene_grid_resolution)
         self.worker.set_scene(grid)
         with self._lock:
-            if self._last_state_stamp is not None:
-                self._scene_ages.append(self._last_state_stamp
+            if self._state_watch.last is not None:
+                self._scene_ages.append(self._state_watch.last
                                         - stamp_to_seconds(msg.header.stamp))
         self.reporter.count('scene clouds')
         self.reporter.log('scene grid', f'scene grid from {len(points)} points: {grid.occupied} '
@@ -402,7 +407,7 @@ class MPPIPlannerNode(Node):
             self._unreported_times.append(plan.compute_time)
             self._plan_stamps.append(plan.time)
             self._settings_applied_at.setdefault(plan.settings_version, plan.time)
-            stale = self._stale
+            stale = self._state_watch.stale
             waiting, self._waiting_state = self._waiting_state, None
         if waiting is not None:
             self._plan_from(waiting)
@@ -453,10 +458,8 @@ class MPPIPlannerNode(Node):
     def _check_stale(self) -> None:
         now = self.get_clock().now().nanoseconds * 1e-9
         with self._lock:
-            last = self._last_state_stamp
-            stale = last is not None and now - last > self.options.current.stale_state_timeout
-            changed = stale != self._stale
-            self._stale = stale
+            changed = self._state_watch.check(self.options.current.stale_state_timeout)
+            last, stale = self._state_watch.last, self._state_watch.stale
         if last is not None and abs(now - last) > CLOCK_MISMATCH:
             self.reporter.count('clock mismatches')
             if not self._clock_mismatch_told:
@@ -471,11 +474,14 @@ class MPPIPlannerNode(Node):
             self.reporter.log('stale', f'no filtered joint state for {now - last:.3f} s: '
                               'commands stopped', warning=True)
         elif changed:
-            self.reporter.log('not stale', 'filtered joint states are back: commanding again')
+            self._log_fresh()
+
+    def _log_fresh(self) -> None:
+        self.reporter.log('not stale', 'filtered joint states are back: commanding again')
 
     def _publish_diagnostics(self) -> None:
         with self._lock:
-            plan, goal, stale = self._last_plan, self._goal, self._stale
+            plan, goal, stale = self._last_plan, self._goal, self._state_watch.stale
             applied_at, waiting = self._goal_applied_at, self._goals.waiting
             times = np.array(self._compute_times) * 1e3
             unreported, self._unreported_times = self._unreported_times, []
