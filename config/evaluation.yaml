@@ -97,6 +97,14 @@ ablations:
       - {label: '100', parameters: {joint_limit_weight: 100.0}}
       - {label: '500', parameters: {joint_limit_weight: 500.0}}
       - {label: '1000', parameters: {joint_limit_weight: 1000.0}}
+      # The same weights with exact joint encoders (no measurement noise): are the steps
+      # beyond at high weights the noise or the arm?
+      - {label: '0 exact encoders', parameters: {joint_limit_weight: 0.0},
+         torque_controller: {sim.position_noise: 0.0}}
+      - {label: '500 exact encoders', parameters: {joint_limit_weight: 500.0},
+         torque_controller: {sim.position_noise: 0.0}}
+      - {label: '1000 exact encoders', parameters: {joint_limit_weight: 1000.0},
+         torque_controller: {sim.position_noise: 0.0}}
   manipulability_weight:
     title: 'Manipulability weight (paper Fig. 6)'
     about: >-
@@ -213,23 +221,19 @@ ablations:
          torque_controller: {lockstep_latency: 0.12}}
       - {label: 120 ms off, parameters: {delay_compensation: 'off'},
          torque_controller: {lockstep_latency: 0.12}}
-  # Table 2's goals with more particles, and with the pose norm linear in the tool axes'
-  # angles: in the kinematic harness, the default's chord norm is flat near a half turn
-  # and 500 particles leave some of these goals in local minima of the orientation.
+  # Table 2's goals with the fixed noise set, the default until 2026-12-17: without random
+  # signs the mean stalled short of most of these goals (docs/decisions.md).
   paper_poses_options:
-    title: 'Table 2 goals: fixed noise signs, 1000 particles, axis-angle pose norm'
+    title: 'Table 2 goals with fixed noise signs'
     about: >-
       Table 2's ten goals, trials of 10 s, with the fixed noise set used as it is
-      (`flip_signs` off, the default until 2026-12-17), with 1000 particles instead of
-      the default 500, and with `pose_norm: axis_angle` (linear in the angle between
-      each tool axis and the goal's, where the default `linear` is linear in their
-      chord); compare with Table 2's rows.
+      (`flip_signs` off, the default until 2026-12-17); compare with Table 2's row.
+      The rows with 1000 particles and `pose_norm: axis_angle` that this
+      experiment had before random signs are in docs/decisions.md.
     goals: paper_poses
     trial_duration: 10.0
     rows:
       - {label: fixed signs, parameters: {flip_signs: false}}
-      - {label: 1000 particles, parameters: {num_particles: 1000}}
-      - {label: axis_angle norm, parameters: {pose_norm: axis_angle}}
 # The moving obstacle (scripts/evaluate moving; scene config/scene_moving.yaml, node
 # settings config/moving_obstacle.yaml): per speed of the box (m/s) one lockstep cell,
 # one trial per goal: reset, hold the goal while the box crosses it, then settle s of
