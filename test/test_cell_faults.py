@@ -49,6 +49,12 @@ def assert_safe(monitor) -> None:
         assert int(values[counter]) == 0, counter
 
 
+def log_tails(running: Cell, lines: int = 15) -> str:
+    """Return the last lines of every node's log (a failure's record: pytest prunes tmp)."""
+    return '\n'.join(f'--- {name}\n' + '\n'.join(process.output().splitlines()[-lines:])
+                     for name, process in running.processes.items())
+
+
 def wait_for_losses(monitor, expected: set, since: float) -> dict:
     """Wait until every (status, topic) of ``expected`` was reported lost; return when."""
     def all_reported():
@@ -112,7 +118,7 @@ def test_a_killed_node_is_reported_and_a_restart_recovers(cell, node, goal_index
                                          quaternion_tolerance=0.2)
     assert reached is not None, (f'{goal["name"]}: {monitor.goal_errors(goal)}; '
                                  f'{monitor.status_values("mppi_planner/controller")}; '
-                                 f'{simulator(monitor)}')
+                                 f'{simulator(monitor)}\n{log_tails(running)}')
     print(f'{node} restarted: goal reached {time.monotonic() - restarted_at:.1f} s later')
     assert_safe(monitor)
     assert not running.dead()
