@@ -12,6 +12,7 @@ from storm_ros.nodes.mppi_planner import PlannerNodeSettings
 from storm_ros.nodes.torque_controller import TorqueControllerSettings
 from storm_ros.settings import updated
 from storm_ros.sim.cell import file_settings
+from storm_ros.sim.simulator import SimulatorSettings
 
 PLOTS = ('ee_error.png', 'joint_positions.png', 'joint_velocities.png', 'planner_latency.png')
 
@@ -62,14 +63,17 @@ def test_every_ablation_row_sets_valid_planner_and_simulator_parameters():
     # A refused parameter would stop scripts/evaluate at that row, perhaps an hour in.
     config = load_yaml(reaching.CONFIG)
     trials = reaching.plan_trials(config, None, list(config['ablations']), None)
-    planner = [MPPISettings.defaults(), CollisionSettings.defaults(),
-               PlannerNodeSettings.defaults()]
-    simulator = [file_settings(TorqueControllerSettings)]
+    planner = [(MPPISettings.defaults(), ''), (CollisionSettings.defaults(), ''),
+               (PlannerNodeSettings.defaults(), '')]
+    simulator = [(file_settings(TorqueControllerSettings), ''),
+                 (file_settings(SimulatorSettings, 'sim.'), 'sim.')]
     for trial in trials:
         for groups, parameters in ((planner, trial.parameters),
                                    (simulator, trial.simulator_parameters)):
-            names = [{field.name for field in dataclasses.fields(s)} for s in groups]
+            names = [{prefix + field.name for field in dataclasses.fields(s)}
+                     for s, prefix in groups]
             assert set(parameters) <= set().union(*names), trial
-            for defaults, fields in zip(groups, names):
-                updated(defaults, {k: v for k, v in parameters.items() if k in fields})
+            for (defaults, prefix), fields in zip(groups, names):
+                updated(defaults, {k[len(prefix):]: v for k, v in parameters.items()
+                                   if k in fields})
     assert any(trial.simulator_parameters for trial in trials), 'the latency rows'

@@ -134,7 +134,8 @@ def test_a_fresh_state_after_a_gap_is_commanded_while_the_clock_stands(robot):
         peer.spin_for(0.5)  # every timer due by 1.4 s has fired
         for _ in range(40):  # the clock stands; the state of its tick is re-sent
             tick(1.4, True)
-        assert 1.4 in commands, (commands[-5:], process.output())
+        assert any(abs(stamp - 1.4) < 1e-6 for stamp in commands), (commands[-5:],
+                                                                    process.output())
         assert process.alive()
     finally:
         peer.close()
