@@ -165,10 +165,13 @@ class CellMonitor:
                     and self.subscribers('/goal_pose') >= goal_subscribers)
         self.wait_for(ready, timeout, 'the planner to start')
 
-    def wait_for_scene(self, timeout: float) -> None:
-        """Wait until the planner has built its scene grid from a cloud (wall s)."""
-        self.wait_for(lambda: int(self.status_values('/mppi_planner').get('scene clouds', 0)) > 0,
-                      timeout, "the planner's scene grid")
+    def scene_clouds(self) -> int:
+        """Return how many scene clouds the planner has built a grid from (its diagnostics)."""
+        return int(self.status_values('/mppi_planner').get('scene clouds', 0))
+
+    def wait_for_scene(self, timeout: float, after: int = 0) -> None:
+        """Wait (wall s) until the planner has built a grid from more than ``after`` clouds."""
+        self.wait_for(lambda: self.scene_clouds() > after, timeout, "the planner's scene grid")
 
     def send_goal(self, position, orientation, frame_id: str = 'panda_link0',
                   stamp: float = 0.0) -> None:

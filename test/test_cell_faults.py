@@ -77,7 +77,7 @@ def test_a_killed_node_is_reported_and_a_restart_recovers(cell, node, goal_index
     moving_from = monitor.sim_time()
     monitor.wait_for(lambda: monitor.sim_time() > moving_from + 0.3, 120.0, 'motion')
     assert_safe(monitor)
-    scenes = int(monitor.status_values('/mppi_planner').get('scene clouds', 0))
+    scenes = monitor.scene_clouds()
     killed_at = time.monotonic()
     running.kill(node)
     try:
@@ -108,9 +108,7 @@ def test_a_killed_node_is_reported_and_a_restart_recovers(cell, node, goal_index
                          120.0, 'the new simulator to follow commands')
         print(f'restarted controller tracking after {time.monotonic() - restarted_at:.1f} s')
     if node == 'pointcloud_filter':
-        monitor.wait_for(
-            lambda: int(monitor.status_values('/mppi_planner')['scene clouds']) > scenes,
-            120.0, 'the planner to get the scene captured again')
+        monitor.wait_for_scene(120.0, after=scenes)  # the scene captured again
     monitor.send_goal_until_accepted(goal['position'], goal['orientation'], 240.0)
     # From wherever the arm braked (it depends on the machine's pace): more time than a
     # fresh cell's reaching test gives.
