@@ -12,6 +12,9 @@ torque_controller:
     lockstep_timeout: 5.0
     # ... and for the very first command, while the planner process starts up.
     lockstep_startup_timeout: 120.0
+    # Lockstep: after a streamed camera frame, longest wall-clock wait for its scene to be
+    # settled (the planner holds its grid, or the filter needs none); 0: no wait.
+    lockstep_frame_timeout: 2.0
     # Lockstep: a command reaches the controller this long after it came in (s, whole
     # 1 ms steps), so a slow planner's effect is reproduced on any machine; 0: none.
     lockstep_latency: 0.0

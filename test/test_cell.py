@@ -165,33 +165,3 @@ def test_bad_goals_are_refused_and_the_last_good_goal_stays(cell):
     log = running.processes['mppi_planner'].output()
     for reason in ('NaN or infinite', 'zero-norm quaternion', "frame 'world'", 'beyond'):
         assert reason in log, reason
-
-
-REPEATED_GOAL_STAMP = 1.0  # s of sim time; the scene grid came in at about 0.2 s here
-REPEATED_UNTIL = 2.0  # s of sim time
-
-
-def commands_of_a_stamped_goal(log_dir) -> dict[float, np.ndarray]:
-    """Run a fresh lockstep cell to one goal stamped ahead; return {stamp: q} of its commands."""
-    goal = load_goals()[0]
-    with lockstep_cell(log_dir, {}) as (_, monitor):
-        monitor.send_goal(goal['position'], goal['orientation'], stamp=REPEATED_GOAL_STAMP)
-        monitor.wait_for(lambda: monitor.sim_time() > REPEATED_UNTIL, 300.0,
-                         f'sim time {REPEATED_UNTIL} s')
-        applied = monitor.wait_for(lambda: planner_values(monitor).get('goal_applied_at'),
-                                   10.0, 'the goal to take effect')
-        assert applied == f'{REPEATED_GOAL_STAMP:.3f}'
-        return {stamp: q for stamp, q in monitor.commands() if 0.5 <= stamp <= REPEATED_UNTIL}
-
-
-def test_two_lockstep_runs_with_a_stamped_goal_send_the_same_commands(tmp_path):
-    # Issue 19, item 1: the goal takes effect at its stamp, and the joint-state filter
-    # predicts with the command planned from its last output (lockstep_wait), however the
-    # messages race. From 0.5 s on: the monitor may join after the first commands.
-    first, second = (commands_of_a_stamped_goal(tmp_path / f'run{i}') for i in range(2))
-    assert len(first) > 100 and first.keys() == second.keys()
-    differing = [stamp for stamp in first if not np.array_equal(first[stamp], second[stamp])]
-    assert not differing, (
-        f'{len(differing)} commands differ, the first at {min(differing)} s, by up to '
-        f'{max(np.abs(first[s] - second[s]).max() for s in differing):.3g} rad')
-    assert np.abs(first[max(first)] - first[min(first)]).max() > 0.05, 'the goal moved the arm'

@@ -58,16 +58,20 @@ def experiment() -> dict:
     return load_yaml(EVALUATION_FILE)['moving_obstacle']
 
 
-def scene_at_speed(speed: float, folder: Path) -> Path:
-    """Write the moving scene with every moving obstacle at ``speed`` (m/s); return its path."""
+def moving_scene(path: Path, **changes) -> Path:
+    """Write the moving scene with ``changes`` to every moving obstacle at path; return it."""
     source = data_path(moving_parameters()['torque_controller']['sim.scene_file'])
     content = yaml.safe_load(Path(source).read_text())
     content['base'] = str(data_path(content['base']))
-    content['moving_obstacles'] = [{**item, 'speed': speed}
-                                   for item in content['moving_obstacles']]
-    path = (folder / f'scene_{speed:g}.yaml').resolve()
+    content['moving_obstacles'] = [{**item, **changes} for item in content['moving_obstacles']]
+    path = path.resolve()
     path.write_text(yaml.safe_dump(content, sort_keys=False))
     return path
+
+
+def scene_at_speed(speed: float, folder: Path) -> Path:
+    """Write the moving scene with every moving obstacle at ``speed`` (m/s); return its path."""
+    return moving_scene(folder / f'scene_{speed:g}.yaml', speed=speed)
 
 
 @dataclass(frozen=True)

@@ -25,9 +25,12 @@ balance task's 30 Hz perception) feed a constant-velocity Kalman filter
 to the worker. A NaN, an unknown frame or an old stamp is refused and the last
 good estimate stays; a jump past ball_gate restarts the track (a warning).
 
-Every /storm/scene_points cloud becomes the worker's distance grid; the
-diagnostics give the age of the clouds when their grid was handed over
-(``scene_age_*_ms``: the newest state's stamp minus the cloud's, sim time), the
+Every /storm/scene_points cloud becomes a distance grid, which the worker uses
+from the first state stamped after the cloud (storm_ros.mpc.scene_schedule);
+/storm/frame_settled (std_msgs/Header, the cloud's stamp) says the grid is held,
+so the lockstep simulator steps on (storm_ros.sim.frame_gate). The diagnostics
+give the age of the clouds when their grid was handed over (``scene_age_*_ms``:
+the stamp of the state planned with it minus the cloud's, sim time), the
 latency from the camera to the planner's grid.
 """
 
@@ -43,13 +46,14 @@ from geometry_msgs.msg import Point, PointStamped, PoseStamped
 import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState, PointCloud2
-from std_msgs.msg import ColorRGBA
+from std_msgs.msg import ColorRGBA, Header
 from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.estimation.ball_tracker import BallTracker
 from storm_ros.mpc.delay import DelayEstimator, parse_delay
 from storm_ros.mpc.goal import (
     CLOCK_MISMATCH, GOAL_FOREIGN_STAMP, GOAL_WAITS, GoalSchedule, validate_goal)
 from storm_ros.mpc.governor import ParticleGovernor
+from storm_ros.mpc.scene_schedule import SceneSchedule
 from storm_ros.mpc.settings import (
     CollisionSettings, MPPISettings, PLANNER_FILE, PLANNER_NODE)
 from storm_ros.mpc.stale_state import StaleStateWatch
@@ -71,7 +75,7 @@ from trajectory_msgs.msg import JointTrajectory
 from visualization_msgs.msg import Marker, MarkerArray
 
 SCENE_AGES = 50
-"""Scene clouds whose age (newest state stamp - cloud stamp, sim s) the diagnostics keep."""
+"""Scene clouds whose age (planned state stamp - cloud stamp, sim s) the diagnostics keep."""
 
 
 @dataclass(frozen=True)
@@ -154,7 +158,8 @@ class MPPIPlannerNode(Node):
         self._compute_times = deque(maxlen=200)
         self._unreported_times = []
         self._plan_stamps = deque(maxlen=200)
-        self._scene_ages = deque(maxlen=SCENE_AGES)  # newest state stamp - cloud stamp, s
+        self._scene_ages = deque(maxlen=SCENE_AGES)  # planned state stamp - cloud stamp, s
+        self._scenes = SceneSchedule()
         self._settings_accepted_at = {}
         self._settings_applied_at = {}
         self._clock_mismatch_told = False
@@ -170,6 +175,7 @@ class MPPIPlannerNode(Node):
         self.marker_publisher = self.create_publisher(MarkerArray, '/storm/rollouts', RELIABLE)
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
                                                            RELIABLE)
+        self.settled_publisher = self.create_publisher(Header, '/storm/frame_settled', RELIABLE)
         self.create_subscription(JointState, '/storm/joint_states_filtered', self._on_state,
                                  SENSOR, raw=True)
         self.create_subscription(PoseStamped, '/goal_pose', self._on_goal, RELIABLE)
@@ -201,8 +207,11 @@ class MPPIPlannerNode(Node):
             self._forget_clock_run()
             self._goal = self._goal_applied_at = None  # the worker's restart drops it too
             self._discard_through = self.worker.last_request
+            scene = self._scenes.flush()
         self.ball_tracker.reset()
         self.worker.restart()
+        if scene is not None:
+            self.worker.set_scene(scene[1])
 
     # Inputs.
     def _worker_settings(self) -> MPPISettings:
@@ -305,8 +314,13 @@ class MPPIPlannerNode(Node):
             self._delay = self._delays.delay(self.options.current.delay_compensation)
             delay = self._delay
             goal = self._goals.due(stamp)
+            scene = self._scenes.due(stamp)
+            if scene is not None and math.isfinite(scene[0]):
+                self._scene_ages.append(stamp - scene[0])
         if goal is not None:
             self._apply_goal(goal, stamp)
+        if scene is not None:
+            self.worker.set_scene(scene[1])
         if self.worker.request(stamp, q, qd, qdd, delay) is None:
             with self._lock:
                 self._next_tick = tick
@@ -357,11 +371,10 @@ class MPPIPlannerNode(Node):
         grid = DistanceGrid.from_points(points, settings.scene_grid_lower,
                                         settings.scene_grid_upper,
                                         settings.scene_grid_resolution)
-        self.worker.set_scene(grid)
         with self._lock:
-            if self._state_watch.last is not None:
-                self._scene_ages.append(self._state_watch.last
-                                        - stamp_to_seconds(msg.header.stamp))
+            self._scenes.offer(stamp_to_seconds(msg.header.stamp), grid, self._state_watch.last)
+        self.settled_publisher.publish(Header(stamp=msg.header.stamp,
+                                              frame_id=msg.header.frame_id))
         self.reporter.count('scene clouds')
         self.reporter.log('scene grid', f'scene grid from {len(points)} points: {grid.occupied} '
                           f'occupied voxels of {grid.distances.size}, built in '

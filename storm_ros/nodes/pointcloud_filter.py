@@ -17,11 +17,18 @@ subscriptions end once the scene is captured (the simulated camera then stops
 rendering, and /storm/robot_points stops), and come back with a settings
 change, which captures the scene again. When the clock goes back (the
 simulator restarted) the joint states of the old run are forgotten.
+
+A frame that gives no new scene (refused, dropped, one of a static capture's
+first frames, or not needed any more) is reported on /storm/frame_settled
+(std_msgs/Header, the frame's stamp); for one that does, the planner reports
+it once it holds the grid. The lockstep simulator waits for that
+(storm_ros.sim.frame_gate).
 """
 
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from sensor_msgs.msg import JointState, PointCloud2
+from std_msgs.msg import Header
 from storm_ros.camera import load_camera_settings
 from storm_ros.nodes.cdr import JointStateDecoder
 from storm_ros.nodes.clock_reset import on_clock_reset
@@ -55,6 +62,7 @@ class PointCloudFilterNode(Node):
         self.scene_publisher = self.create_publisher(PointCloud2, '/storm/scene_points', LATCHED)
         self.robot_publisher = self.create_publisher(PointCloud2, '/storm/robot_points',
                                                      RELIABLE)
+        self.settled_publisher = self.create_publisher(Header, '/storm/frame_settled', RELIABLE)
         self._last_cloud_stamp = None
         self.create_subscription(JointState, '/storm/joint_states_filtered',
                                  self._on_joint_state, SENSOR, raw=True)
@@ -105,7 +113,10 @@ class PointCloudFilterNode(Node):
 
     def _on_cloud(self, msg: PointCloud2) -> None:
         stamp = (msg.header.stamp.sec, msg.header.stamp.nanosec)
-        if stamp == self._last_cloud_stamp or not self.perception.capturing:
+        if stamp == self._last_cloud_stamp:
+            return
+        if not self.perception.capturing:
+            self._settled(msg.header)
             return
         self._last_cloud_stamp = stamp
         self.reporter.count('clouds received')
@@ -113,32 +124,42 @@ class PointCloudFilterNode(Node):
         if msg.header.frame_id != frame:
             self.reporter.fault('cloud frame', f'cloud in frame {msg.header.frame_id!r}, but '
                                 f'the camera extrinsic is for {frame!r}')
+            self._settled(msg.header)
             return
         try:
             points = cloud_to_xyz(msg)
         except ValueError as exc:
             self.reporter.fault('cloud fields', f'{exc}; keeping the last good scene')
+            self._settled(msg.header)
             return
         self._publish(self.perception.add_frame(stamp_to_seconds(msg.header.stamp), points,
-                                                msg.header.stamp))
+                                                msg.header))
+
+    def _settled(self, header) -> None:
+        """Report that the frame with this header gives no new scene."""
+        self.settled_publisher.publish(Header(stamp=header.stamp, frame_id=header.frame_id))
 
     def _publish(self, result: FrameResult) -> None:
+        if result.status == 'pending':
+            return
+        header = result.tag
         if result.status == 'no joint state':
             gap = ('none received' if result.joint_state_gap is None
                    else f'nearest {result.joint_state_gap:.3f} s away')
             self.reporter.fault('no joint state', f'cloud at {result.stamp:.3f} s dropped: no '
                                 f'joint state near its stamp ({gap})', rejected=False)
+            self._settled(header)
             return
-        if result.status == 'pending':
+        self.robot_publisher.publish(xyz_to_cloud(result.robot_points, self.base_frame,
+                                                  header.stamp))
+        if result.scene is None:
+            self._settled(header)
             return
-        stamp = result.tag
-        self.robot_publisher.publish(xyz_to_cloud(result.robot_points, self.base_frame, stamp))
-        if result.scene is not None:
-            self.scene_publisher.publish(xyz_to_cloud(result.scene, self.base_frame, stamp))
-            self.reporter.count('scenes published')
-            if self.parameters.current.mode == 'static':
-                self.get_logger().info(f'static scene: {len(result.scene)} points')
-                self._unsubscribe_timer = self.create_timer(0.0, self._unsubscribe_camera)
+        self.scene_publisher.publish(xyz_to_cloud(result.scene, self.base_frame, header.stamp))
+        self.reporter.count('scenes published')
+        if self.parameters.current.mode == 'static':
+            self.get_logger().info(f'static scene: {len(result.scene)} points')
+            self._unsubscribe_timer = self.create_timer(0.0, self._unsubscribe_camera)
 
 
 def main(args=None) -> None:

@@ -25,7 +25,11 @@ would subscribe to its own 1 kHz /clock: measured 21 % -> 45 % of a core).
 ``mode: lockstep`` publishes the state of each control tick t_k and waits for
 a valid command stamped at or after t_k (at most ``lockstep_timeout`` of wall
 time; ``lockstep_startup_timeout`` for the very first command, while the
-planner starts) before simulating on to t_k+1. After a timeout the planner
+planner starts) before simulating on to t_k+1. After each streamed camera frame
+it also waits (at most ``lockstep_frame_timeout``, re-sending the frame) until
+/storm/frame_settled (std_msgs/Header) reports the frame's stamp: the planner
+holds its scene grid, or the filter needs none from it
+(storm_ros.sim.frame_gate). After a timeout the planner
 counts as absent: the cell runs at wall-clock pace (the watchdog brakes and holds) until
 the next well-formed command, then waits at every tick again. A dead planner thus
 never freezes the cell, and a restarted one picks lockstep up by itself.
@@ -54,6 +58,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, PointCloud2
+from std_msgs.msg import Header
 from std_srvs.srv import Trigger
 from storm_ros.camera import CameraSettings, load_camera_settings
 from storm_ros.control.controller import (
@@ -63,7 +68,7 @@ from storm_ros.nodes.diagnostics import (
     FaultReporter, INPUT_TIMEOUT, LogThrottle, median_and_p95)
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import (
-    reset_reply, seconds_to_stamp, trajectory_to_command, xyz_to_cloud)
+    reset_reply, seconds_to_stamp, stamp_to_seconds, trajectory_to_command, xyz_to_cloud)
 from storm_ros.nodes.parameters import SettingsParameters
 from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
 from storm_ros.robot.model import RobotModel
@@ -71,6 +76,7 @@ from storm_ros.settings import setting
 from storm_ros.sim.camera import DepthFrame, DepthNoiseSettings
 from storm_ros.sim.cell import (
     file_settings, NODE_NAME, physics_steps, SimulatedCell, STEP_COUNTERS)
+from storm_ros.sim.frame_gate import FrameGate
 from storm_ros.sim.model import TRAY_BODY
 from storm_ros.sim.pacing import Periodic, RateMeter, RealtimePacer
 from storm_ros.sim.scene import Scene
@@ -100,6 +106,9 @@ class TorqueControllerSettings:
     lockstep_startup_timeout: float = setting('lockstep: longest wall-clock wait for the very '
                                               'first command, while the planner starts (s)',
                                               0.001, 3600.0)
+    lockstep_frame_timeout: float = setting('lockstep: longest wall-clock wait after a '
+                                            'streamed camera frame for its scene to be settled '
+                                            '(s; 0: no wait)', 0.0, 3600.0)
     lockstep_latency: float = setting('lockstep: a command reaches the controller this long '
                                       'after it came in, an emulated planner latency (s, '
                                       'whole 1 ms physics steps)', 0.0, 1.0)
@@ -150,6 +159,11 @@ class TorqueControllerNode(Node):
             self._ball_due = Periodic()
         self.create_subscription(JointTrajectory, '/storm/command', self._on_command, RELIABLE,
                                  raw=True)
+        self._frame_gate = FrameGate(self.settings.lockstep_frame_timeout)
+        self._last_cloud = None  # the last streamed PointCloud2, re-sent while held for
+        if self.settings.mode == 'lockstep':
+            self.create_subscription(Header, '/storm/frame_settled', self._on_frame_settled,
+                                     RELIABLE)
         self._inputs = FaultReporter(self)
         self.create_service(Trigger, '~/reset', self._on_reset)
         self._meter = RateMeter()
@@ -157,6 +171,7 @@ class TorqueControllerNode(Node):
         self._lockstep_timeouts = 0
         self._wait_started = None
         self._last_publish = -math.inf
+        self._last_cloud_publish = -math.inf
         self._planner_absent = None  # well-formed command count when lockstep gave up waiting
         self._command_latency = deque(maxlen=200)  # sim time at receipt - command stamp, s
         self._camera_ms = float('nan')
@@ -210,6 +225,10 @@ class TorqueControllerNode(Node):
     def _on_node_settings(self, settings: TorqueControllerSettings) -> None:
         self.settings = settings
         self._queue(self._apply_latency, settings)
+        self._queue(setattr, self._frame_gate, 'timeout', settings.lockstep_frame_timeout)
+
+    def _on_frame_settled(self, msg: Header) -> None:
+        self._queue(self._frame_gate.settled, stamp_to_seconds(msg.stamp))
 
     def _apply_latency(self, settings: TorqueControllerSettings) -> None:
         self.cell.latency = settings.lockstep_latency if settings.mode == 'lockstep' else 0.0
@@ -300,6 +319,8 @@ class TorqueControllerNode(Node):
                 self._realtime()  # no planner: run on at wall-clock pace, the watchdog rules
                 return
             self._planner_absent = None
+        if self._held_for_frame():
+            return
         if cell.at_tick() and not cell.command_ready():
             if self._wait_started is None or self._wait_started[0] != cell.time:
                 self._wait_started = (cell.time, time.monotonic())
@@ -320,6 +341,26 @@ class TorqueControllerNode(Node):
                     f'lockstep: no command for t = {cell.time:.3f} s within {timeout} s: '
                     f'running at wall-clock pace until one arrives{suffix}')
         self._advance()
+
+    def _held_for_frame(self) -> bool:
+        """Wait a while for the last streamed frame to be settled; return whether it waits."""
+        gate = self._frame_gate
+        stamp, timeouts = gate.waiting_for, gate.timeouts
+        remaining = gate.remaining()
+        if remaining > 0.0:
+            if time.monotonic() - self._last_cloud_publish > RESEND_PERIOD:
+                self._cloud_pub.publish(self._last_cloud)  # best effort: it may have been lost
+                self._last_cloud_publish = time.monotonic()
+            self._apply_queued(min(remaining, QUEUE_POLL))
+            return True
+        if gate.timeouts != timeouts:
+            suffix = self._transition_logs.admit('frame timeout')
+            if suffix is not None:
+                self.get_logger().warning(
+                    f'lockstep: the camera frame of t = {stamp:.3f} s not settled within '
+                    f'{gate.timeout} s (is anyone answering on /storm/frame_settled?): '
+                    f'frames hold the physics again once one is settled{suffix}')
+        return False
 
     def _well_formed_commands(self) -> int:
         """
@@ -346,7 +387,10 @@ class TorqueControllerNode(Node):
         if (self.settings.camera_mode == 'stream'
                 and self._camera_due.due(cell.time, 1.0 / self.settings.camera_rate)
                 and self._cloud_pub.get_subscription_count()):
-            self._publish_cloud(self._render())
+            self._last_cloud = self._publish_cloud(self._render())
+            self._last_cloud_publish = time.monotonic()
+            if self.settings.mode == 'lockstep' and self._planner_absent is None:
+                self._frame_gate.published(cell.time)
 
     def _publish_state(self, resend: bool = False) -> None:
         """
@@ -390,13 +434,14 @@ class TorqueControllerNode(Node):
         if self.settings.camera_mode == 'latched':
             self._publish_cloud(self._render())
 
-    def _publish_cloud(self, frame: DepthFrame) -> None:
+    def _publish_cloud(self, frame: DepthFrame) -> PointCloud2:
         camera: CameraSettings = self._camera_params.current
         msg = xyz_to_cloud(frame.points, camera.frame_id, seconds_to_stamp(self.cell.time))
         msg.height, msg.width = frame.rows, frame.cols
         msg.row_step = msg.point_step * frame.cols
         msg.is_dense = False
         self._cloud_pub.publish(msg)
+        return msg
 
     def _latency_values(self) -> dict:
         """
@@ -426,6 +471,8 @@ class TorqueControllerNode(Node):
             'watchdog_brakes': self._brakes,
             'obstacle_contacts': contacts.obstacle, 'self_contacts': contacts.self_collision,
             'lockstep_timeouts': self._lockstep_timeouts,
+            'lockstep_frames_held': self._frame_gate.held,
+            'lockstep_frame_timeouts': self._frame_gate.timeouts,
             'realtime_dropped_s': f'{self._pacer.dropped:.3f}',
             'camera_render_ms': f'{self._camera_ms:.2f}',
             **self._ball_values(),
