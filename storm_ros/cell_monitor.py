@@ -30,6 +30,7 @@ from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
+from storm_ros import topics
 from storm_ros.collision.clearance import Clearance
 from storm_ros.nodes.diagnostics import SILENT_KEY
 from storm_ros.nodes.launch import SPIN_TIMEOUT
@@ -68,14 +69,14 @@ class CellMonitor:
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=domain_id)
         self.node = rclpy.create_node('cell_monitor', context=self.context)
-        self.node.create_subscription(Clock, '/clock', self._on_clock, SENSOR)  # as TimeSource
-        self.node.create_subscription(PoseStamped, '/storm/ee_pose', self._on_ee, RELIABLE,
+        self.node.create_subscription(Clock, topics.CLOCK, self._on_clock, SENSOR)  # as TimeSource
+        self.node.create_subscription(PoseStamped, topics.EE_POSE, self._on_ee, RELIABLE,
                                       raw=True)
-        self.node.create_subscription(JointTrajectory, '/storm/command', self._on_command,
+        self.node.create_subscription(JointTrajectory, topics.COMMAND, self._on_command,
                                       RELIABLE, raw=True)
-        self.node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics,
+        self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diagnostics,
                                       RELIABLE)
-        self.goal_publisher = self.node.create_publisher(PoseStamped, '/goal_pose', RELIABLE)
+        self.goal_publisher = self.node.create_publisher(PoseStamped, topics.GOAL, RELIABLE)
         self.executor = EventsExecutor(context=self.context)
         self.executor.add_node(self.node)
         self._closed = threading.Event()
@@ -162,7 +163,7 @@ class CellMonitor:
             if cell is not None and cell.dead():
                 raise RuntimeError(f'cell nodes exited: {cell.dead()} (logs: {cell.log_dir})')
             return (self.ee_pose() is not None
-                    and self.subscribers('/goal_pose') >= goal_subscribers)
+                    and self.subscribers(topics.GOAL) >= goal_subscribers)
         self.wait_for(ready, timeout, 'the planner to start')
 
     def scene_clouds(self) -> int:
@@ -288,7 +289,7 @@ class CellMonitor:
 
     def reset_arm(self) -> float:
         """Put the simulated arm back at its initial configuration; return the reset's sim time."""
-        response = self.call(Trigger, '/torque_controller/reset', Trigger.Request())
+        response = self.call(Trigger, topics.RESET_SERVICE, Trigger.Request())
         if not response.success:
             raise RuntimeError(f'reset failed: {response.message}')
         self.motion_origin = reset_reply_time(response.message)

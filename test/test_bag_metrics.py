@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from storm_ros import topics
 from storm_ros.bag.metrics import MetricSettings, ReachingMetrics
 from storm_ros.bag.reader import read_cell_bag
 from storm_ros.bag.recorder import BagRecorder
@@ -32,10 +33,10 @@ def write_bag(path, robot, goals, goal_stamps=(0.0, 0.0)):
     bag = BagRecorder(path)
     store = bag.typestore
     types = store.types
-    for topic, msgtype in (('/storm/joint_states_filtered', 'sensor_msgs/msg/JointState'),
-                           ('/storm/command', 'trajectory_msgs/msg/JointTrajectory'),
-                           ('/goal_pose', 'geometry_msgs/msg/PoseStamped'),
-                           ('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray')):
+    for topic, msgtype in ((topics.FILTERED_JOINT_STATES, 'sensor_msgs/msg/JointState'),
+                           (topics.COMMAND, 'trajectory_msgs/msg/JointTrajectory'),
+                           (topics.GOAL, 'geometry_msgs/msg/PoseStamped'),
+                           (topics.DIAGNOSTICS, 'diagnostic_msgs/msg/DiagnosticArray')):
         bag.add_topic(topic, msgtype, [])
     names = robot.joint_names
     goal_times = [1 / RATE, MOVE + REST / 2]
@@ -48,7 +49,7 @@ def write_bag(path, robot, goals, goal_stamps=(0.0, 0.0)):
         msg = types['sensor_msgs/msg/JointState'](
             header=stamp(store, t), name=names, position=q, velocity=qd,
             effort=np.zeros(robot.dof))
-        bag.write('/storm/joint_states_filtered', receive,
+        bag.write(topics.FILTERED_JOINT_STATES, receive,
                   store.serialize_cdr(msg, 'sensor_msgs/msg/JointState'))
         if k % 10 == 0:
             qdd = np.zeros(robot.dof)
@@ -58,7 +59,7 @@ def write_bag(path, robot, goals, goal_stamps=(0.0, 0.0)):
                 time_from_start=types['builtin_interfaces/msg/Duration'](sec=0, nanosec=0))
             command = types['trajectory_msgs/msg/JointTrajectory'](
                 header=stamp(store, t), joint_names=names, points=[point])
-            bag.write('/storm/command', receive + 1,
+            bag.write(topics.COMMAND, receive + 1,
                       store.serialize_cdr(command, 'trajectory_msgs/msg/JointTrajectory'))
         for goal_time, goal_stamp, (position, quaternion) in zip(goal_times, goal_stamps, goals):
             if abs(t - goal_time) < 0.5 / RATE:
@@ -67,7 +68,7 @@ def write_bag(path, robot, goals, goal_stamps=(0.0, 0.0)):
                     orientation=types['geometry_msgs/msg/Quaternion'](*quaternion))
                 goal = types['geometry_msgs/msg/PoseStamped'](
                     header=stamp(store, goal_stamp), pose=pose)
-                bag.write('/goal_pose', receive + 2,
+                bag.write(topics.GOAL, receive + 2,
                           store.serialize_cdr(goal, 'geometry_msgs/msg/PoseStamped'))
     value = types['diagnostic_msgs/msg/KeyValue']
     status = types['diagnostic_msgs/msg/DiagnosticStatus'](
@@ -75,7 +76,7 @@ def write_bag(path, robot, goals, goal_stamps=(0.0, 0.0)):
         values=[value(key='latencies_ms', value='10.0 20.0 30.0')])
     diagnostics = types['diagnostic_msgs/msg/DiagnosticArray'](header=stamp(store, 0.5),
                                                                status=[status])
-    bag.write('/diagnostics', int(0.5e9),
+    bag.write(topics.DIAGNOSTICS, int(0.5e9),
               store.serialize_cdr(diagnostics, 'diagnostic_msgs/msg/DiagnosticArray'))
     bag.close()
 
@@ -96,7 +97,7 @@ def measured(robot, tmp_path_factory):
 def test_reader_recovers_the_streams(measured, robot):
     record, _, _ = measured
     assert len(record.state_time) == (MOVE + REST) * RATE
-    assert record.counts['/storm/joint_states_filtered'] == (MOVE + REST) * RATE
+    assert record.counts[topics.FILTERED_JOINT_STATES] == (MOVE + REST) * RATE
     assert [round(g.time, 3) for g in record.goals] == [0.001, MOVE + REST / 2]
     np.testing.assert_allclose(record.latency_ms, [10.0, 20.0, 30.0])
 

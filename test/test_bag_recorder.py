@@ -13,7 +13,8 @@ from rosbags.rosbag2 import Reader
 from rosbags.typesys import get_typestore, Stores
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
-from storm_ros.bag.reader import read_cell_bag, STATES_TOPIC
+from storm_ros import topics
+from storm_ros.bag.reader import read_cell_bag
 from storm_ros.bag.recorder import BagRecorder
 from storm_ros.bag.repair import repair
 from storm_ros.cell import NodeProcess
@@ -26,15 +27,15 @@ EVERY = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy
 """Publisher QoS that loses nothing, so the bag must hold every message."""
 
 STATES, COMMANDS, GOALS, LATE = 1000, 100, 3, 20
-TOPICS = ['/joint_states', '/storm/command', '/goal_pose', '/late']
+TOPICS = [topics.JOINT_STATES, topics.COMMAND, topics.GOAL, '/late']
 
 
 def publish_all(peer: Peer) -> None:
     """Publish the test's messages on every topic; /late only after the recorder runs."""
     node = peer.node
-    states = node.create_publisher(JointState, '/joint_states', EVERY)
-    commands = node.create_publisher(JointTrajectory, '/storm/command', EVERY)
-    goals = node.create_publisher(PoseStamped, '/goal_pose', LATCHED)
+    states = node.create_publisher(JointState, topics.JOINT_STATES, EVERY)
+    commands = node.create_publisher(JointTrajectory, topics.COMMAND, EVERY)
+    goals = node.create_publisher(PoseStamped, topics.GOAL, LATCHED)
     for publisher in (states, commands, goals):
         peer.wait_for(lambda p=publisher: p.get_subscription_count() > 0, TIMEOUT,
                       f'the recorder to subscribe {publisher.topic_name}')
@@ -88,16 +89,16 @@ def test_recorded_bag_holds_every_published_message(tmp_path, storage):
     messages, connections, stored_as, version = read_bag(bag)
     assert (stored_as, version) == (storage, 9)
     assert {t: len(m) for t, m in messages.items()} == {
-        '/joint_states': STATES, '/storm/command': COMMANDS, '/goal_pose': GOALS,
+        topics.JOINT_STATES: STATES, topics.COMMAND: COMMANDS, topics.GOAL: GOALS,
         '/late': LATE}
-    positions = np.array([m.position for m in messages['/joint_states']])
+    positions = np.array([m.position for m in messages[topics.JOINT_STATES]])
     np.testing.assert_allclose(positions[:, 0], np.arange(STATES) * 1e-3)
-    assert [m.points[0].positions[0] for m in messages['/storm/command']] == [
+    assert [m.points[0].positions[0] for m in messages[topics.COMMAND]] == [
         float(i) for i in range(0, STATES, STATES // COMMANDS)]
-    assert [m.pose.position.x for m in messages['/goal_pose']] == pytest.approx([0.1, 0.2, 0.3])
+    assert [m.pose.position.x for m in messages[topics.GOAL]] == pytest.approx([0.1, 0.2, 0.3])
     assert [m.data for m in messages['/late']] == [f'late {i}' for i in range(LATE)]
-    assert connections['/joint_states'].msgtype == 'sensor_msgs/msg/JointState'
-    goal_qos = connections['/goal_pose'].ext.offered_qos_profiles[0]
+    assert connections[topics.JOINT_STATES].msgtype == 'sensor_msgs/msg/JointState'
+    goal_qos = connections[topics.GOAL].ext.offered_qos_profiles[0]
     assert goal_qos.durability.name == 'TRANSIENT_LOCAL'
     assert goal_qos.reliability.name == 'RELIABLE'
     before = {p.name: p.read_bytes() for p in bag.iterdir()}
@@ -165,11 +166,11 @@ def test_kill_9_loses_only_the_newest_flush_period_after_repair(tmp_path, storag
     domain = fresh_domain_id()
     bag = tmp_path / 'bag'
     recorder = NodeProcess('bag_recorder', domain, {
-        'output': str(bag), 'storage': storage, 'topics': [STATES_TOPIC],
+        'output': str(bag), 'storage': storage, 'topics': [topics.FILTERED_JOINT_STATES],
         'flush_period': FLUSH}, tmp_path)
     peer = Peer(domain)
     try:
-        publisher = peer.node.create_publisher(JointState, STATES_TOPIC, EVERY)
+        publisher = peer.node.create_publisher(JointState, topics.FILTERED_JOINT_STATES, EVERY)
         publish_states(peer, publisher, 0, KEPT)
         peer.spin_for(SETTLE)
         publish_states(peer, publisher, KEPT, NEWEST)
@@ -179,7 +180,7 @@ def test_kill_9_loses_only_the_newest_flush_period_after_repair(tmp_path, storag
         recorder.stop()
     assert not (bag / 'metadata.yaml').exists()
     counts = repair(bag)
-    recovered = counts[STATES_TOPIC]
+    recovered = counts[topics.FILTERED_JOINT_STATES]
     assert KEPT <= recovered <= KEPT + NEWEST
     record = read_cell_bag(bag, ['a'])
     np.testing.assert_array_equal(record.position[:, 0], np.arange(recovered))

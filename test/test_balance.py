@@ -8,6 +8,7 @@ from geometry_msgs.msg import PointStamped
 import numpy as np
 import pytest
 from ros_harness import fresh_domain_id
+from storm_ros import topics
 from storm_ros.control.reference import JointCommand
 from storm_ros.estimation.ball_tracker import BallTracker
 from storm_ros.evaluation.balance import balance_parameters, run_episodes
@@ -184,7 +185,7 @@ def test_tracker_estimates_velocity_better_than_differences_and_refuses_bad_inpu
 
 def inject_bad_ball_positions(monitor, _index) -> None:
     """Publish NaN ball positions and ones in an unknown frame to the planner for 1 s."""
-    publisher = monitor.node.create_publisher(PointStamped, '/ball/position', SENSOR)
+    publisher = monitor.node.create_publisher(PointStamped, topics.BALL_POSITION, SENSOR)
     monitor.wait_for(lambda: publisher.get_subscription_count() > 0, 30.0, 'the planner')
     for _ in range(10):  # best effort, just matched: the first ones may not arrive
         for frame, value in (('panda_link0', math.nan), ('camera', 0.1)):

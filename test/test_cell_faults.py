@@ -11,19 +11,20 @@ import time
 
 import pytest
 from ros_harness import lockstep_cell
+from storm_ros import topics
 from storm_ros.cell import Cell
 from storm_ros.demo import load_goals
 from storm_ros.nodes.diagnostics import INPUT_CHECK_PERIOD, INPUT_TIMEOUT
 
-FILTERED = '/storm/joint_states_filtered'
+FILTERED = topics.FILTERED_JOINT_STATES
 LOST_INPUTS = {
-    'torque_controller': {('/joint_state_filter', '/joint_states'),
+    'torque_controller': {('/joint_state_filter', topics.JOINT_STATES),
                           ('/pointcloud_filter', FILTERED), ('/mppi_planner', FILTERED)},
     'joint_state_filter': {('/mppi_planner', FILTERED), ('/pointcloud_filter', FILTERED),
-                           ('/torque_controller', '/storm/command')},
+                           ('/torque_controller', topics.COMMAND)},
     'pointcloud_filter': set(),  # the static scene is latched: the planner keeps its grid
-    'mppi_planner': {('/torque_controller', '/storm/command'),
-                     ('/joint_state_filter', '/storm/command')},
+    'mppi_planner': {('/torque_controller', topics.COMMAND),
+                     ('/joint_state_filter', topics.COMMAND)},
 }
 """For each node killed: (diagnostic status, topic) of every input the others lose."""
 REPORT_DUE = INPUT_TIMEOUT + INPUT_CHECK_PERIOD

@@ -1,5 +1,6 @@
 """The bookkeeping behind /diagnostics: the log throttle and the watch on input topics."""
 
+from storm_ros import topics
 from storm_ros.nodes.diagnostics import InputWatch, LogThrottle, median_and_p95
 
 
@@ -21,20 +22,20 @@ def test_an_input_is_lost_after_the_timeout_and_back_with_its_next_message():
     now = [0.0]
     watch = InputWatch(0.5, clock=lambda: now[0])
     assert watch.newly_lost() == [], 'nothing is watched before its first message'
-    watch.heard('/joint_states')
-    watch.heard('/storm/command')
+    watch.heard(topics.JOINT_STATES)
+    watch.heard(topics.COMMAND)
     now[0] = 0.4
-    watch.heard('/storm/command')
+    watch.heard(topics.COMMAND)
     now[0] = 0.6
-    assert watch.newly_lost() == ['/joint_states']
+    assert watch.newly_lost() == [topics.JOINT_STATES]
     assert watch.newly_lost() == [], 'reported once'
     now[0] = 1.0
-    assert watch.newly_lost() == ['/storm/command']
-    assert watch.silence() == {'/joint_states': 1.0, '/storm/command': 0.6}
+    assert watch.newly_lost() == [topics.COMMAND]
+    assert watch.silence() == {topics.JOINT_STATES: 1.0, topics.COMMAND: 0.6}
     now[0] = 1.5
-    assert watch.heard('/joint_states') == 1.5, 'silent for 1.5 s'
-    assert watch.heard('/joint_states') is None
-    assert set(watch.silence()) == {'/storm/command'}
+    assert watch.heard(topics.JOINT_STATES) == 1.5, 'silent for 1.5 s'
+    assert watch.heard(topics.JOINT_STATES) is None
+    assert set(watch.silence()) == {topics.COMMAND}
 
 
 def test_median_and_p95_fill_the_key_and_skip_empty_windows():

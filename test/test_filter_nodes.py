@@ -10,6 +10,7 @@ from rclpy.parameter_client import AsyncParameterClient
 from rclpy.serialization import serialize_message
 from ros_harness import fresh_domain_id, TestPeer as Peer
 from sensor_msgs.msg import JointState, PointCloud2, PointField
+from storm_ros import topics
 from storm_ros.camera import load_camera_settings
 from storm_ros.cell import NodeProcess
 from storm_ros.estimation.joint_state_filter import JointStateFilterSettings
@@ -69,10 +70,10 @@ def joint_filter(robot):
     domain = fresh_domain_id()
     process = NodeProcess('joint_state_filter', domain, parameters={'publish_period': 0.0})
     peer = Peer(domain)
-    peer.states = peer.node.create_publisher(JointState, '/joint_states', SENSOR)
-    peer.commands = peer.node.create_publisher(JointTrajectory, '/storm/command', RELIABLE)
-    outputs = Recorder(peer, JointState, '/storm/joint_states_filtered', SENSOR)
-    peer.diagnostics = Recorder(peer, DiagnosticArray, '/diagnostics', RELIABLE)
+    peer.states = peer.node.create_publisher(JointState, topics.JOINT_STATES, SENSOR)
+    peer.commands = peer.node.create_publisher(JointTrajectory, topics.COMMAND, RELIABLE)
+    outputs = Recorder(peer, JointState, topics.FILTERED_JOINT_STATES, SENSOR)
+    peer.diagnostics = Recorder(peer, DiagnosticArray, topics.DIAGNOSTICS, RELIABLE)
     try:
         peer.wait_for(lambda: peer.states.get_subscription_count() > 0
                       and peer.commands.get_subscription_count() > 0 and outputs.matched(),
@@ -260,11 +261,11 @@ def cloud_filter():
     process = NodeProcess('pointcloud_filter', domain,
                           parameters={'static_frames': 1})
     peer = Peer(domain)
-    peer.states = peer.node.create_publisher(JointState, '/storm/joint_states_filtered',
+    peer.states = peer.node.create_publisher(JointState, topics.FILTERED_JOINT_STATES,
                                              SENSOR)
-    peer.clouds = peer.node.create_publisher(PointCloud2, '/camera/depth/points', SENSOR)
-    peer.scenes = Recorder(peer, PointCloud2, '/storm/scene_points', LATCHED)
-    peer.robots = Recorder(peer, PointCloud2, '/storm/robot_points', RELIABLE)
+    peer.clouds = peer.node.create_publisher(PointCloud2, topics.CAMERA_POINTS, SENSOR)
+    peer.scenes = Recorder(peer, PointCloud2, topics.SCENE_POINTS, LATCHED)
+    peer.robots = Recorder(peer, PointCloud2, topics.ROBOT_POINTS, RELIABLE)
     try:
         peer.wait_for(lambda: peer.states.get_subscription_count() > 0
                       and peer.clouds.get_subscription_count() > 0 and peer.scenes.matched()
@@ -278,7 +279,7 @@ def cloud_filter():
 
 def late_scene(domain_peer: Peer) -> PointCloud2:
     """Subscribe anew (transient-local) and return the latched scene it is handed."""
-    late = Recorder(domain_peer, PointCloud2, '/storm/scene_points', LATCHED)
+    late = Recorder(domain_peer, PointCloud2, topics.SCENE_POINTS, LATCHED)
     return domain_peer.wait_for(lambda: late.messages and late.messages[-1], TIMEOUT,
                                 'latched scene for a late subscriber')
 

@@ -8,9 +8,9 @@ import numpy as np
 from ros_harness import fresh_domain_id, TestPeer as Peer
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from storm_ros import topics
 from storm_ros.cell import NodeProcess
 from storm_ros.demo import load_goals
-from storm_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC
 from storm_ros.nodes.messages import (
     arrays_to_pose, make_joint_state, seconds_to_stamp, stamp_to_seconds)
 from storm_ros.nodes.qos import RELIABLE, SENSOR
@@ -22,9 +22,9 @@ def test_states_from_another_time_base_are_named_once_and_not_commanded(robot):
     process = NodeProcess('mppi_planner', domain)  # use_sim_time forgotten
     peer = Peer(domain)
     try:
-        states = peer.node.create_publisher(JointState, '/storm/joint_states_filtered', SENSOR)
+        states = peer.node.create_publisher(JointState, topics.FILTERED_JOINT_STATES, SENSOR)
         commands = []
-        peer.node.create_subscription(JointTrajectory, '/storm/command', commands.append, 10)
+        peer.node.create_subscription(JointTrajectory, topics.COMMAND, commands.append, 10)
         peer.wait_for(lambda: states.get_subscription_count() > 0, 120.0, 'the planner')
         peer.wait_for(lambda: 'mppi_planner ready' in process.output(), 120.0, 'ready')
         for k in range(100):  # sim-time stamps, as the simulated cell's
@@ -71,9 +71,9 @@ def test_a_state_far_off_the_plan_starts_a_new_episode_that_holds(robot):
         return controller_status().get('status') == status
 
     try:
-        states = peer.node.create_publisher(JointState, '/storm/joint_states_filtered', SENSOR)
-        goals = peer.node.create_publisher(PoseStamped, '/goal_pose', 10)
-        peer.node.create_subscription(DiagnosticArray, DIAGNOSTICS_TOPIC, on_diagnostics, 10)
+        states = peer.node.create_publisher(JointState, topics.FILTERED_JOINT_STATES, SENSOR)
+        goals = peer.node.create_publisher(PoseStamped, topics.GOAL, 10)
+        peer.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, on_diagnostics, 10)
         peer.wait_for(lambda: 'mppi_planner ready' in process.output(), 120.0, 'ready')
         peer.wait_for(lambda: goals.get_subscription_count() > 0, 30.0, 'the goal subscriber')
         publish_states(robot.ready, 0.5)
@@ -110,10 +110,10 @@ def test_a_fresh_state_after_a_gap_is_commanded_while_the_clock_stands(robot):
     peer = Peer(domain)
     commands = []
     try:
-        clock = peer.node.create_publisher(Clock, '/clock', RELIABLE)
-        states = peer.node.create_publisher(JointState, '/storm/joint_states_filtered', SENSOR)
+        clock = peer.node.create_publisher(Clock, topics.CLOCK, RELIABLE)
+        states = peer.node.create_publisher(JointState, topics.FILTERED_JOINT_STATES, SENSOR)
         peer.node.create_subscription(
-            JointTrajectory, '/storm/command',
+            JointTrajectory, topics.COMMAND,
             lambda msg: commands.append(stamp_to_seconds(msg.header.stamp)), RELIABLE)
         peer.wait_for(lambda: 'mppi_planner ready' in process.output(), 120.0, 'ready')
         peer.wait_for(lambda: states.get_subscription_count() > 0, 30.0, 'the planner')

@@ -12,6 +12,7 @@ from ros_harness import fresh_domain_id, TestPeer as Peer
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, PointCloud2
 from std_srvs.srv import Trigger
+from storm_ros import topics
 from storm_ros.camera import load_camera_settings
 from storm_ros.cell import NodeProcess
 from storm_ros.nodes.diagnostics import LogThrottle
@@ -56,13 +57,14 @@ class LockstepPlanner(Peer):
         self.diagnostics = None
         self.cloud = None
         node = self.node
-        self.publisher = node.create_publisher(JointTrajectory, '/storm/command', RELIABLE)
-        node.create_subscription(JointState, '/joint_states', self._on_state, SENSOR)
-        node.create_subscription(Clock, '/clock', self._on_clock, RELIABLE)
-        node.create_subscription(DiagnosticArray, '/diagnostics', self._on_diagnostics, RELIABLE)
-        node.create_subscription(PointCloud2, '/camera/depth/points', self._on_cloud, SENSOR)
+        self.publisher = node.create_publisher(JointTrajectory, topics.COMMAND, RELIABLE)
+        node.create_subscription(JointState, topics.JOINT_STATES, self._on_state, SENSOR)
+        node.create_subscription(Clock, topics.CLOCK, self._on_clock, RELIABLE)
+        node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diagnostics,
+                                 RELIABLE)
+        node.create_subscription(PointCloud2, topics.CAMERA_POINTS, self._on_cloud, SENSOR)
         self.parameters = AsyncParameterClient(node, 'torque_controller')
-        self.reset_client = node.create_client(Trigger, '/torque_controller/reset')
+        self.reset_client = node.create_client(Trigger, topics.RESET_SERVICE)
 
     def _on_state(self, msg: JointState) -> None:
         self.states.append(msg)
@@ -359,11 +361,11 @@ def test_latched_cloud_for_a_late_subscriber(robot):
     peer = Peer(domain, 'late_subscriber')
     try:
         clock = []
-        peer.node.create_subscription(Clock, '/clock', clock.append, RELIABLE)
+        peer.node.create_subscription(Clock, topics.CLOCK, clock.append, RELIABLE)
         peer.wait_for(lambda: clock and stamp_to_seconds(clock[-1].clock) > 0.5, 30.0,
                       'the node to run')
         clouds = []
-        peer.node.create_subscription(PointCloud2, '/camera/depth/points', clouds.append,
+        peer.node.create_subscription(PointCloud2, topics.CAMERA_POINTS, clouds.append,
                                       LATCHED)
         peer.wait_for(lambda: clouds, 10.0, 'the latched cloud')
         peer.spin_for(0.5)
@@ -382,7 +384,7 @@ def test_lockstep_waits_for_the_first_command_and_resends_the_state(robot):
     peer = Peer(domain, 'late_planner')
     try:
         states = []
-        peer.node.create_subscription(JointState, '/joint_states', states.append, SENSOR)
+        peer.node.create_subscription(JointState, topics.JOINT_STATES, states.append, SENSOR)
         peer.wait_for(lambda: len(states) >= 2, 30.0, 're-sent states of the first tick')
         peer.spin_for(1.0)  # five lockstep_timeouts: only the start-up wait applies
         assert {stamp_to_seconds(s.header.stamp) for s in states} == {0.0}

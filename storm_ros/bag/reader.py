@@ -12,12 +12,9 @@ from pathlib import Path
 
 import numpy as np
 from rosbags.highlevel import AnyReader
+from storm_ros import topics
 from storm_ros.mpc.goal import goal_takes_effect_at
 
-STATES_TOPIC = '/storm/joint_states_filtered'
-COMMAND_TOPIC = '/storm/command'
-GOAL_TOPIC = '/goal_pose'
-DIAGNOSTICS_TOPIC = '/diagnostics'
 PLANNER_STATUS = 'mppi_planner/controller'
 
 
@@ -71,26 +68,27 @@ def read_cell_bag(path: str | Path, joint_names: list[str]) -> CellRecord:
     with AnyReader([Path(path)]) as reader:
         counts = {c.topic: c.msgcount for c in reader.connections}
         wanted = [c for c in reader.connections
-                  if c.topic in (STATES_TOPIC, COMMAND_TOPIC, GOAL_TOPIC, DIAGNOSTICS_TOPIC)]
+                  if c.topic in (topics.FILTERED_JOINT_STATES, topics.COMMAND, topics.GOAL,
+                                 topics.DIAGNOSTICS)]
         for connection, timestamp, raw in reader.messages(connections=wanted):
             msg = reader.deserialize(raw, connection.msgtype)
-            if connection.topic == STATES_TOPIC:
+            if connection.topic == topics.FILTERED_JOINT_STATES:
                 stamp = _stamp(msg.header)
                 states.append((stamp, _ordered(msg.name, msg.position, joint_names),
                                _ordered(msg.name, msg.velocity, joint_names)))
                 received.append((timestamp, stamp))
-            elif connection.topic == COMMAND_TOPIC and msg.points:
+            elif connection.topic == topics.COMMAND and msg.points:
                 commands.append((_stamp(msg.header), _ordered(
                     msg.joint_names, msg.points[0].accelerations, joint_names)))
-            elif connection.topic == GOAL_TOPIC:
+            elif connection.topic == topics.GOAL:
                 p, o = msg.pose.position, msg.pose.orientation
                 goals.append(([p.x, p.y, p.z], [o.x, o.y, o.z, o.w], msg.header.frame_id,
                               _stamp(msg.header)))
                 goal_receipts.append(timestamp)
-            elif connection.topic == DIAGNOSTICS_TOPIC:
+            elif connection.topic == topics.DIAGNOSTICS:
                 latencies += _planner_latencies(msg)
     if not states:
-        raise ValueError(f'{path}: no {STATES_TOPIC} messages')
+        raise ValueError(f'{path}: no {topics.FILTERED_JOINT_STATES} messages')
     state_time, position, velocity = (np.array(column) for column in zip(*states))
     receive_ns, receive_stamp = (np.array(column) for column in zip(*received))
     goal_list = []

@@ -17,13 +17,14 @@ import time
 
 import numpy as np
 from rosbags.highlevel import AnyReader
+from storm_ros import topics
 from storm_ros.bench.timing import machine
 from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor
 from storm_ros.demo import load_goals
 
-STAMPED_STREAM = '/joint_states'
-PUBLISHED = {'/storm/joint_states_filtered': 'joint_state_filter'}
+STAMPED_STREAM = topics.JOINT_STATES
+PUBLISHED = {topics.FILTERED_JOINT_STATES: 'joint_state_filter'}
 """Topics whose publisher counts 'published' in its diagnostics."""
 SIM_STEP = 1e-3
 

@@ -27,6 +27,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, PointCloud2
+from storm_ros import topics
 from storm_ros.bench.timing import machine, measure
 from storm_ros.camera import load_camera_settings
 from storm_ros.nodes.messages import seconds_to_stamp, xyz_to_cloud
@@ -69,9 +70,9 @@ def free_running(node, seconds: float, camera_rate: float | None) -> np.ndarray:
     """Step the cell unpaced for ``seconds``; return real-time factors per window."""
     cell = SimulatedCell.from_files()
     frame_id = load_camera_settings().frame_id
-    state_pub = node.create_publisher(JointState, '/joint_states', SENSOR)
-    clock_pub = node.create_publisher(Clock, '/clock', RELIABLE)
-    cloud_pub = node.create_publisher(PointCloud2, '/camera/depth/points', SENSOR)
+    state_pub = node.create_publisher(JointState, topics.JOINT_STATES, SENSOR)
+    clock_pub = node.create_publisher(Clock, topics.CLOCK, RELIABLE)
+    cloud_pub = node.create_publisher(PointCloud2, topics.CAMERA_POINTS, SENSOR)
     msg, clock = JointState(name=cell.robot.joint_names), Clock()
     frame_steps = round(1.0 / camera_rate / cell.simulator.timestep) if camera_rate else 0
     factors, end = [], time.perf_counter() + seconds
@@ -109,7 +110,7 @@ def node_realtime(seconds: float, camera_rate: float | None, domain: int) -> lis
     rclpy.init(context=context, domain_id=domain)
     node = rclpy.create_node('sim_bench_listener', context=context)
     readings = []
-    node.create_subscription(DiagnosticArray, '/diagnostics', lambda msg: readings.append(
+    node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, lambda msg: readings.append(
         {'wall': time.monotonic(), **{kv.key: kv.value for kv in msg.status[0].values}}),
         RELIABLE)
     executor = SingleThreadedExecutor(context=context)

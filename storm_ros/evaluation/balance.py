@@ -31,6 +31,7 @@ from geometry_msgs.msg import PointStamped, PoseStamped
 from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 import numpy as np
+from storm_ros import topics
 from storm_ros.bag.metrics import format_table, write_csv
 from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor
@@ -102,9 +103,9 @@ class BallRecorder:
         self._samples: list[tuple[float, np.ndarray]] = []
         self._tilts: list[tuple[float, float]] = []
         self._tray = tray
-        monitor.node.create_subscription(PointStamped, '/ball/ground_truth', self._on_ball,
+        monitor.node.create_subscription(PointStamped, topics.BALL_GROUND_TRUTH, self._on_ball,
                                          RELIABLE)
-        monitor.node.create_subscription(PoseStamped, '/storm/ee_pose', self._on_pose,
+        monitor.node.create_subscription(PoseStamped, topics.EE_POSE, self._on_pose,
                                          RELIABLE)
 
     def _on_pose(self, msg: PoseStamped) -> None:

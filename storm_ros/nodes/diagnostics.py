@@ -16,9 +16,9 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from storm_ros import topics
 from storm_ros.nodes.qos import RELIABLE
 
-DIAGNOSTICS_TOPIC = '/diagnostics'
 INPUT_TIMEOUT = 0.5
 """Steady time (s) without a message after which a watched input counts as lost.
 
@@ -114,7 +114,7 @@ class FaultReporter:
         self._throttle = LogThrottle(period)
         self._recent: set[str] = set()
         self._inputs = InputWatch()
-        self._publisher = node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC, RELIABLE)
+        self._publisher = node.create_publisher(DiagnosticArray, topics.DIAGNOSTICS, RELIABLE)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._timer = node.create_timer(period, self.publish, clock=steady)
         self._input_timer = node.create_timer(INPUT_CHECK_PERIOD, self._check_inputs,

@@ -21,6 +21,7 @@ Silence on either input is reported in /diagnostics.
 
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
+from storm_ros import topics
 from storm_ros.estimation.joint_state_filter import (
     JointStateFilterSettings, PredictiveEmaFilter, StampError)
 from storm_ros.estimation.lockstep_order import LockstepOrder
@@ -51,10 +52,10 @@ class JointStateFilterNode(Node):
         self._order = LockstepOrder(self.parameters.current.lockstep_wait)
         self._forget()
         self._clock_reset = on_clock_reset(self, lambda *_: self._forget())
-        self.publisher = self.create_publisher(JointState, '/storm/joint_states_filtered', SENSOR)
-        self.create_subscription(JointState, '/joint_states', self._on_joint_state, SENSOR,
+        self.publisher = self.create_publisher(JointState, topics.FILTERED_JOINT_STATES, SENSOR)
+        self.create_subscription(JointState, topics.JOINT_STATES, self._on_joint_state, SENSOR,
                                  raw=True)
-        self.create_subscription(JointTrajectory, '/storm/command', self._on_command, RELIABLE,
+        self.create_subscription(JointTrajectory, topics.COMMAND, self._on_command, RELIABLE,
                                  raw=True)
 
     def _forget(self) -> None:
@@ -71,7 +72,7 @@ class JointStateFilterNode(Node):
 
     def _on_joint_state(self, data: bytes) -> None:
         self.reporter.count('received')
-        self.reporter.heard('/joint_states')
+        self.reporter.heard(topics.JOINT_STATES)
         try:
             msg = self._decode_state(data)
         except ValueError as exc:
@@ -127,7 +128,7 @@ class JointStateFilterNode(Node):
         self.reporter.count('published')
 
     def _on_command(self, data: bytes) -> None:
-        self.reporter.heard('/storm/command')
+        self.reporter.heard(topics.COMMAND)
         try:
             self._command = trajectory_to_command(data, self.names)
         except ValueError as exc:

@@ -47,6 +47,7 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import ColorRGBA, Header
+from storm_ros import topics
 from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.estimation.ball_tracker import BallTracker
 from storm_ros.mpc.delay import DelayEstimator, parse_delay
@@ -60,7 +61,7 @@ from storm_ros.mpc.stale_state import StaleStateWatch
 from storm_ros.mpc.worker import PlannerWorker
 from storm_ros.nodes.cdr import encode_pose_stamped, JointStateDecoder
 from storm_ros.nodes.clock_reset import on_clock_reset
-from storm_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC, FaultReporter, median_and_p95
+from storm_ros.nodes.diagnostics import FaultReporter, median_and_p95
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import (
     arrays_to_pose, cloud_to_xyz, command_to_cdr, joint_state_arrays,
@@ -169,18 +170,18 @@ class MPPIPlannerNode(Node):
         self._forget_clock_run()
         self._clock_reset = on_clock_reset(self, self._on_clock_reset)
 
-        self.command_publisher = self.create_publisher(JointTrajectory, '/storm/command',
+        self.command_publisher = self.create_publisher(JointTrajectory, topics.COMMAND,
                                                        RELIABLE)
-        self.ee_publisher = self.create_publisher(PoseStamped, '/storm/ee_pose', RELIABLE)
-        self.marker_publisher = self.create_publisher(MarkerArray, '/storm/rollouts', RELIABLE)
-        self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
+        self.ee_publisher = self.create_publisher(PoseStamped, topics.EE_POSE, RELIABLE)
+        self.marker_publisher = self.create_publisher(MarkerArray, topics.ROLLOUTS, RELIABLE)
+        self.diagnostics_publisher = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
                                                            RELIABLE)
-        self.settled_publisher = self.create_publisher(Header, '/storm/frame_settled', RELIABLE)
-        self.create_subscription(JointState, '/storm/joint_states_filtered', self._on_state,
+        self.settled_publisher = self.create_publisher(Header, topics.FRAME_SETTLED, RELIABLE)
+        self.create_subscription(JointState, topics.FILTERED_JOINT_STATES, self._on_state,
                                  SENSOR, raw=True)
-        self.create_subscription(PoseStamped, '/goal_pose', self._on_goal, RELIABLE)
-        self.create_subscription(PointCloud2, '/storm/scene_points', self._on_scene, LATCHED)
-        self.create_subscription(PointStamped, '/ball/position', self._on_ball, SENSOR)
+        self.create_subscription(PoseStamped, topics.GOAL, self._on_goal, RELIABLE)
+        self.create_subscription(PointCloud2, topics.SCENE_POINTS, self._on_scene, LATCHED)
+        self.create_subscription(PointStamped, topics.BALL_POSITION, self._on_ball, SENSOR)
         self.create_timer(self.options.current.stale_state_timeout / 2, self._check_stale)
         self.create_timer(self.options.current.diagnostics_period, self._publish_diagnostics)
         self._receiver = threading.Thread(target=self._receive_plans, daemon=True)
@@ -272,7 +273,7 @@ class MPPIPlannerNode(Node):
                           f'{np.round(quaternion, 4).tolist()}')
 
     def _on_state(self, data: bytes) -> None:
-        self.reporter.heard('/storm/joint_states_filtered')
+        self.reporter.heard(topics.FILTERED_JOINT_STATES)
         self._plan_from(data)
 
     def _plan_from(self, data: bytes) -> None:

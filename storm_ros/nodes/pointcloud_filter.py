@@ -29,6 +29,7 @@ from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import Header
+from storm_ros import topics
 from storm_ros.camera import load_camera_settings
 from storm_ros.nodes.cdr import JointStateDecoder
 from storm_ros.nodes.clock_reset import on_clock_reset
@@ -59,12 +60,12 @@ class PointCloudFilterNode(Node):
                                           self.camera.current.camera_to_base())
         self.reporter = FaultReporter(self)
         self._decode_state = JointStateDecoder()
-        self.scene_publisher = self.create_publisher(PointCloud2, '/storm/scene_points', LATCHED)
-        self.robot_publisher = self.create_publisher(PointCloud2, '/storm/robot_points',
+        self.scene_publisher = self.create_publisher(PointCloud2, topics.SCENE_POINTS, LATCHED)
+        self.robot_publisher = self.create_publisher(PointCloud2, topics.ROBOT_POINTS,
                                                      RELIABLE)
-        self.settled_publisher = self.create_publisher(Header, '/storm/frame_settled', RELIABLE)
+        self.settled_publisher = self.create_publisher(Header, topics.FRAME_SETTLED, RELIABLE)
         self._last_cloud_stamp = None
-        self.create_subscription(JointState, '/storm/joint_states_filtered',
+        self.create_subscription(JointState, topics.FILTERED_JOINT_STATES,
                                  self._on_joint_state, SENSOR, raw=True)
         self._camera_subscriptions = []
         self._subscribe_camera()
@@ -79,7 +80,7 @@ class PointCloudFilterNode(Node):
             return
         for qos in (SENSOR, LATCHED):  # a streaming camera is incompatible with LATCHED: quiet
             self._camera_subscriptions.append(self.create_subscription(
-                PointCloud2, '/camera/depth/points', self._on_cloud, qos,
+                PointCloud2, topics.CAMERA_POINTS, self._on_cloud, qos,
                 event_callbacks=SubscriptionEventCallbacks(incompatible_qos=lambda _: None)))
 
     def _unsubscribe_camera(self) -> None:
@@ -100,7 +101,7 @@ class PointCloudFilterNode(Node):
             self.get_logger().info('settings changed: capturing the static scene again')
 
     def _on_joint_state(self, data: bytes) -> None:
-        self.reporter.heard('/storm/joint_states_filtered')
+        self.reporter.heard(topics.FILTERED_JOINT_STATES)
         try:
             msg = self._decode_state(data)
             position = joint_state_arrays(msg, self.names)[0]

@@ -60,6 +60,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import Header
 from std_srvs.srv import Trigger
+from storm_ros import topics
 from storm_ros.camera import CameraSettings, load_camera_settings
 from storm_ros.control.controller import (
     ACCEPTED, BRAKING, ControllerSettings, HOLDING, STALE, TRACKING)
@@ -145,24 +146,25 @@ class TorqueControllerNode(Node):
         self._encode_state = JointStateEncoder(self.robot.joint_names)
         self._joint_state = b''  # the CDR bytes of the last /joint_states
         self._clock_msg = Clock()
-        self._state_pub = self.create_publisher(JointState, '/joint_states', SENSOR)
-        self._clock_pub = self.create_publisher(Clock, '/clock', RELIABLE)
-        self._diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', RELIABLE)
+        self._state_pub = self.create_publisher(JointState, topics.JOINT_STATES, SENSOR)
+        self._clock_pub = self.create_publisher(Clock, topics.CLOCK, RELIABLE)
+        self._diagnostics_pub = self.create_publisher(DiagnosticArray, topics.DIAGNOSTICS,
+                                                      RELIABLE)
         camera_mode = self.settings.camera_mode
         self._cloud_pub = None if camera_mode == 'disabled' else self.create_publisher(
-            PointCloud2, '/camera/depth/points', LATCHED if camera_mode == 'latched' else SENSOR)
+            PointCloud2, topics.CAMERA_POINTS, LATCHED if camera_mode == 'latched' else SENSOR)
         self._has_ball = self.cell.simulator.scene.ball is not None
         if self._has_ball:
-            self._ball_pub = self.create_publisher(PointStamped, '/ball/position', SENSOR)
-            self._ball_truth_pub = self.create_publisher(PointStamped, '/ball/ground_truth',
+            self._ball_pub = self.create_publisher(PointStamped, topics.BALL_POSITION, SENSOR)
+            self._ball_truth_pub = self.create_publisher(PointStamped, topics.BALL_GROUND_TRUTH,
                                                          RELIABLE)
             self._ball_due = Periodic()
-        self.create_subscription(JointTrajectory, '/storm/command', self._on_command, RELIABLE,
+        self.create_subscription(JointTrajectory, topics.COMMAND, self._on_command, RELIABLE,
                                  raw=True)
         self._frame_gate = FrameGate(self.settings.lockstep_frame_timeout)
         self._last_cloud = None  # the last streamed PointCloud2, re-sent while held for
         if self.settings.mode == 'lockstep':
-            self.create_subscription(Header, '/storm/frame_settled', self._on_frame_settled,
+            self.create_subscription(Header, topics.FRAME_SETTLED, self._on_frame_settled,
                                      RELIABLE)
         self._inputs = FaultReporter(self)
         self.create_service(Trigger, '~/reset', self._on_reset)
@@ -250,7 +252,7 @@ class TorqueControllerNode(Node):
             self.get_logger().warning(text)
 
     def _on_command(self, data: bytes) -> None:
-        self._inputs.heard('/storm/command')
+        self._inputs.heard(topics.COMMAND)
         try:
             command = trajectory_to_command(data, self.robot.joint_names)
         except ValueError as exc:
