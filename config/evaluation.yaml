@@ -235,8 +235,8 @@ ablations:
     rows:
       - {label: fixed signs, parameters: {flip_signs: false}}
 # The moving obstacle (scripts/evaluate moving; scene config/scene_moving.yaml, node
-# settings config/moving_obstacle.yaml): per speed of the box (m/s) one lockstep cell,
-# one trial per goal: reset, hold the goal while the box crosses it, then settle s of
+# settings config/moving_obstacle.yaml): per speed of the box (m/s) and goal one trial
+# in a fresh lockstep cell: hold the goal while the box crosses it, then settle s of
 # sim time to be back at the goal. Tool points inside the box's path (x 0.40-0.50,
 # z 0.45-0.55 m), the gripper pointing down.
 moving_obstacle:

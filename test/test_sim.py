@@ -201,3 +201,11 @@ def test_periodic_fires_once_per_period():
     periodic = Periodic()
     fired = [t for t in np.arange(0, 200) * 0.001 if periodic.due(t, 1 / 15)]
     np.testing.assert_allclose(fired, [0.0, 0.067, 0.134], atol=1e-9)
+
+
+def test_periodic_restarts_its_periods_at_an_origin():
+    periodic = Periodic()
+    periodic.due(0.5, 1 / 15)
+    periodic.restart(0.52)
+    fired = [t for t in 0.52 + np.arange(1, 200) * 0.001 if periodic.due(t, 1 / 15)]
+    np.testing.assert_allclose(fired, [0.521, 0.587, 0.654], atol=1e-9)

@@ -2,12 +2,16 @@
 ``scripts/evaluate moving``: a box crosses the arm's path while it holds a goal.
 
 The paper's qualitative dynamic-obstacle demo (and its "future work"),
-measured. Per speed of the box one lockstep cell (the four nodes with the
-overrides of config/moving_obstacle.yaml: the scene config/scene_moving.yaml
-with the box's speed replaced, a streaming point-cloud filter), one trial per
-goal of config/evaluation.yaml's ``moving_obstacle`` section: reset (the box's
-script restarts), send the goal stamped GOAL_LEAD after the reset, let the box cross, then
-allow ``settle`` s of sim time to be back at the goal.
+measured. Per speed of the box and goal of config/evaluation.yaml's
+``moving_obstacle`` section one trial in a fresh lockstep cell (the four nodes
+with the overrides of config/moving_obstacle.yaml: the scene
+config/scene_moving.yaml with the box's speed replaced, a streaming
+point-cloud filter): the goal stamped FRESH_GOAL_STAMP, the box crosses (its
+script runs from start-up), then ``settle`` s of sim time to be back at the
+goal. A fresh cell, not a reset: a reset lands at a tick set by the wall clock,
+and what the filter and planner carry over it (micro-radians) grows into a
+different give-way when the box comes (docs/lockstep.md); a fresh cell plans
+the same in every run.
 
 Per trial: the physics steps in contact with an obstacle (the simulator's
 count), the smallest clearance of the commanded states' spheres to the
@@ -39,6 +43,9 @@ import yaml
 
 MOVING_FILE = 'config/moving_obstacle.yaml'
 EVALUATION_FILE = 'config/evaluation.yaml'
+FRESH_GOAL_STAMP = 0.5
+"""Sim time (s) at which the goal of a trial in a fresh cell is stamped: the monitor is
+ready by 0.01 s here, and the arm is at the goal before the box comes (2 s)."""
 BACK_AT_GOAL = {'position_tolerance': 5e-3, 'quaternion_tolerance': 0.5}
 """When the arm counts as back at its goal after the crossing (m, %, held 0.2 s): the
 question is the give-way and the return, not the last millimetre (that is Table 2's)."""
@@ -116,12 +123,21 @@ class CrossingCell:
         return int(self.monitor.wait_for(fresh, 60.0, 'simulator diagnostics')[
             'obstacle_contact_steps'])
 
-    def cross(self, goal: dict, settle: float, index: int = 0) -> CrossingTrial:
-        """Reset, hold goal ``index`` while the box crosses, then settle s to be back at it."""
+    def cross(self, goal: dict, settle: float, index: int = 0,
+              reset: bool = True) -> CrossingTrial:
+        """
+        Hold goal ``index`` while the box crosses, then allow settle s to be back at it.
+
+        reset: first reset the arm (and the box's script), the goal stamped
+        GOAL_LEAD after it; else (a fresh cell) from start-up, the goal stamped
+        FRESH_GOAL_STAMP, which raises RuntimeError if the goal took effect
+        at another tick.
+        """
         monitor = self.monitor
-        start = monitor.reset_arm()
+        start = monitor.reset_arm() if reset else 0.0
         before = self.contact_steps(start)
-        monitor.send_goal(goal['position'], goal['orientation'], stamp=start + GOAL_LEAD)
+        stamp = start + GOAL_LEAD if reset else FRESH_GOAL_STAMP
+        monitor.send_goal(goal['position'], goal['orientation'], stamp=stamp)
         passed = start + self.box.motion_start + self.box.motion_duration
         monitor.wait_for(lambda: self.cell.dead() or monitor.sim_time() >= passed,
                          60.0 * (passed - start) + 60.0, 'the box to pass')
@@ -132,6 +148,9 @@ class CrossingCell:
         end = monitor.sim_time()
         position_error = monitor.goal_errors(goal)[0]
         planner = monitor.status_values('mppi_planner/controller')
+        if not reset and planner.get('goal_applied_at') != f'{stamp:.3f}':
+            raise RuntimeError(f'the goal stamped {stamp} s took effect at '
+                               f'{planner.get("goal_applied_at")} s')
         speed = round(float(np.linalg.norm(self.box.velocity)), 6)
         return CrossingTrial(
             speed, index, self.contact_steps(end) - before,
@@ -202,16 +221,16 @@ def main(argv=None) -> int:
     trials = []
     with tqdm(total=len(args.speeds) * len(goals), desc='crossings', unit='trial') as bar:
         for speed in args.speeds:
-            crossing = CrossingCell(domain, scene_at_speed(speed, args.out),
-                                    args.out / f'logs_{speed:g}')
-            try:
-                crossing.start()
-                for index, goal in enumerate(goals):
-                    trials.append(crossing.cross(goal, config['settle'], index))
-                    bar.set_postfix(speed=speed, contacts=trials[-1].contact_steps)
-                    bar.update()
-            finally:
-                crossing.close()
+            scene = scene_at_speed(speed, args.out)
+            for index, goal in enumerate(goals):
+                crossing = CrossingCell(domain, scene, args.out / f'logs_{speed:g}_{index}')
+                try:
+                    crossing.start()
+                    trials.append(crossing.cross(goal, config['settle'], index, reset=False))
+                finally:
+                    crossing.close()
+                bar.set_postfix(speed=speed, contacts=trials[-1].contact_steps)
+                bar.update()
     rows = summary(trials)
     write_csv([t.row() for t in trials], args.out / 'trials.csv')
     write_csv(rows, args.out / 'speeds.csv')

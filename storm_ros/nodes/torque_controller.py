@@ -10,7 +10,8 @@ PointCloud2 in the camera optical frame, NaN where no return; not rendered
 while nobody subscribes), and /diagnostics (the simulator's status, and the
 node's own, which names /storm/command once it falls silent). Service
 ~/reset (std_srvs/Trigger) puts the arm back at ``sim.initial_configuration``
-and restarts the script of the scene's moving obstacles; its reply ends with
+and restarts the script of the scene's moving obstacles and the periods of the
+camera and ball streams; its reply ends with
 the reset's sim time (storm_ros.nodes.messages.reset_reply).
 With a ball in the scene (balancing task) it also publishes, at ``ball_rate``
 of sim time, /ball/position (geometry_msgs/PointStamped in the base frame, with
@@ -266,6 +267,10 @@ class TorqueControllerNode(Node):
 
         def reset():
             self.cell.reset()
+            # Frames and ball positions keep their phase to the reset, as the obstacles do.
+            self._camera_due.restart(self.cell.time)
+            if self._has_ball:
+                self._ball_due.restart(self.cell.time)
             self._publish_state()
             self._publish_latched_cloud()
             done.set()

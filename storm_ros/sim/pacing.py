@@ -63,13 +63,17 @@ class RateMeter:
 
 
 class Periodic:
-    """Fire once per period of simulation time: at the first call in each period."""
+    """Fire once per period of simulation time: at the first call in each period since origin."""
 
-    def __init__(self):
-        self._index = None
+    def __init__(self, origin: float = 0.0):
+        self.restart(origin)
+
+    def restart(self, origin: float) -> None:
+        """Count the periods from ``origin`` (s) on; the next call fires."""
+        self._origin, self._index = origin, None
 
     def due(self, sim_time: float, period: float) -> bool:
         """Whether sim_time (s) is the first call in a new period (s)."""
-        index = math.floor(sim_time / period + 1e-9)
+        index = math.floor((sim_time - self._origin) / period + 1e-9)
         due, self._index = index != self._index, index
         return due
