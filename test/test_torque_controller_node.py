@@ -11,6 +11,7 @@ from rclpy.parameter_client import AsyncParameterClient
 from ros_harness import fresh_domain_id, TestPeer as Peer
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, PointCloud2
+from std_msgs.msg import Header
 from std_srvs.srv import Trigger
 from storm_ros import topics
 from storm_ros.camera import load_camera_settings
@@ -211,6 +212,28 @@ def test_clock_advances_only_when_commanded(cell, robot):
     planner.hold_here()
     planner.set_parameter('lockstep_timeout', 0.2)
     planner.run_until(waiting + 0.05)
+
+
+def test_a_streamed_frame_holds_the_clock_until_it_is_settled(cell):
+    # Nobody answered on /storm/frame_settled since start-up, so frames stopped holding
+    # the physics after the first wait ran out; a settled stamp brings the hold back.
+    node, planner = cell
+    settled = planner.node.create_publisher(Header, topics.FRAME_SETTLED, RELIABLE)
+    planner.set_parameter('lockstep_frame_timeout', 30.0)
+    try:
+        planner.hold_here()
+        planner.wait_for(lambda: settled.get_subscription_count(), 10.0, 'the node to subscribe')
+        settled.publish(Header(stamp=seconds_to_stamp(planner.time)))
+        held = planner.wait_for_standstill()
+        planner.spin_for(1.0)  # the held frame is re-sent meanwhile
+        frame = stamp_to_seconds(planner.cloud.header.stamp)
+        assert planner.clock == held and frame - PERIOD < held <= frame, (
+            f'commanded at every tick, the clock stands at {held} s after the frame of {frame} s')
+        settled.publish(Header(stamp=planner.cloud.header.stamp))
+        planner.run_until(frame + 0.05)
+        assert int(planner.diagnostics['lockstep_frames_held']) >= 1
+    finally:
+        planner.set_parameter('lockstep_frame_timeout', 0.0)
 
 
 def test_a_silent_planner_stops_blocking_the_clock_until_it_commands_again(cell):

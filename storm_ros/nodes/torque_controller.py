@@ -365,7 +365,7 @@ class TorqueControllerNode(Node):
             if suffix is not None:
                 self.get_logger().warning(
                     f'lockstep: the camera frame of t = {stamp:.3f} s not settled within '
-                    f'{gate.timeout} s (is anyone answering on /storm/frame_settled?): '
+                    f'{gate.timeout} s (is anyone answering on {topics.FRAME_SETTLED}?): '
                     f'frames hold the physics again once one is settled{suffix}')
         return False
 
