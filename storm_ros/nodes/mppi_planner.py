@@ -374,8 +374,7 @@ class MPPIPlannerNode(Node):
                                         settings.scene_grid_resolution)
         with self._lock:
             self._scenes.offer(stamp_to_seconds(msg.header.stamp), grid, self._state_watch.last)
-        self.settled_publisher.publish(Header(stamp=msg.header.stamp,
-                                              frame_id=msg.header.frame_id))
+        self.settled_publisher.publish(msg.header)
         self.reporter.count('scene clouds')
         self.reporter.log('scene grid', f'scene grid from {len(points)} points: {grid.occupied} '
                           f'occupied voxels of {grid.distances.size}, built in '

@@ -138,7 +138,7 @@ class PointCloudFilterNode(Node):
 
     def _settled(self, header) -> None:
         """Report that the frame with this header gives no new scene."""
-        self.settled_publisher.publish(Header(stamp=header.stamp, frame_id=header.frame_id))
+        self.settled_publisher.publish(header)
 
     def _publish(self, result: FrameResult) -> None:
         if result.status == 'pending':
