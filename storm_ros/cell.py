@@ -20,6 +20,10 @@ import threading
 import yaml
 
 CELL_NODES = ('torque_controller', 'joint_state_filter', 'pointcloud_filter', 'mppi_planner')
+UDP_ONLY = {'FASTDDS_BUILTIN_TRANSPORTS': 'UDPv4'}
+"""Environment of a cell whose nodes may be killed and restarted: Fast DDS 2.14's
+shared-memory transport can leave a node restarted after ``kill -9`` deaf to the
+others (docs/reliability.md, "A restart after kill -9"); UDP alone does not."""
 LOCKSTEP_FILTER_WAIT = 0.5
 """The joint_state_filter's ``lockstep_wait`` in a lockstep cell (s of wall time). Its
 wait only starts once the simulator has stepped on, i.e. holds the command, so the
@@ -42,7 +46,8 @@ class NodeProcess:
 
     def __init__(self, node: str, domain_id: int, parameters: dict | None = None,
                  log_dir: str | Path | None = None, remaps: dict | None = None,
-                 name: str | None = None):
+                 name: str | None = None, env: dict | None = None):
+        """Start the node now; ``env``: environment variables beyond this process's."""
         self.node = node
         args = [sys.executable, '-m', f'storm_ros.nodes.{node}', '--ros-args']
         for key, value in (parameters or {}).items():
@@ -51,7 +56,8 @@ class NodeProcess:
             args += ['-r', f'{old}:={new}']
         if name:
             args += ['-r', f'__node:={name}']
-        env = dict(os.environ, ROS_DOMAIN_ID=str(domain_id), PYTHONUNBUFFERED='1')
+        env = dict(os.environ, **(env or {}), ROS_DOMAIN_ID=str(domain_id),
+                   PYTHONUNBUFFERED='1')
         log_dir = Path(log_dir or tempfile.mkdtemp(prefix='storm_ros-'))
         log_dir.mkdir(parents=True, exist_ok=True)
         self.log_path = log_dir / f'{name or node}.log'
@@ -96,14 +102,16 @@ class Cell:
 
     With ``bag`` (a folder that must not exist yet) a bag_recorder starts first and
     records there until ``stop()`` (config/bag_recorder.yaml's topics unless
-    ``parameters['bag_recorder']`` says otherwise).
+    ``parameters['bag_recorder']`` says otherwise). ``env``: environment
+    variables of every node started, restarts included.
     """
 
     def __init__(self, domain_id: int, lockstep: bool, parameters: dict | None = None,
                  log_dir: str | Path | None = None, nodes=CELL_NODES,
-                 bag: str | Path | None = None):
+                 bag: str | Path | None = None, env: dict | None = None):
         exit_on_sigterm()
         self.domain_id = domain_id
+        self.env = env
         self.log_dir = Path(log_dir or tempfile.mkdtemp(prefix='storm_ros-cell-'))
         self.processes: dict[str, NodeProcess] = {}
         parameters = parameters or {}
@@ -127,7 +135,7 @@ class Cell:
 
     def start(self, node: str, parameters: dict) -> NodeProcess:
         """(Re)start one node of the cell."""
-        process = NodeProcess(node, self.domain_id, parameters, self.log_dir)
+        process = NodeProcess(node, self.domain_id, parameters, self.log_dir, env=self.env)
         self.processes[node] = process
         return process
 

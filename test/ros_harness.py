@@ -24,10 +24,10 @@ def fresh_domain_id() -> int:
 
 
 @contextmanager
-def lockstep_cell(log_dir, parameters: dict | None = None):
+def lockstep_cell(log_dir, parameters: dict | None = None, env: dict | None = None):
     """Start a lockstep cell in a fresh domain; yield (Cell, CellMonitor) once it is ready."""
     domain = fresh_domain_id()
-    running = Cell(domain, lockstep=True, parameters=parameters, log_dir=log_dir)
+    running = Cell(domain, lockstep=True, parameters=parameters, log_dir=log_dir, env=env)
     monitor = CellMonitor(domain)
     try:
         monitor.wait_until_ready(timeout=240.0, cell=running)

@@ -5,6 +5,8 @@ The others keep running and name the inputs they lost in /diagnostics; the arm
 brakes within its limits where its commands stop; after the restart the cell
 reaches its goal without a contact or a limit violation. The tests share one
 cell (module fixture) and leave it whole: a killed node is always restarted.
+The cell runs on UDP only (storm_ros.cell.UDP_ONLY): with Fast DDS's shared
+memory a restarted node is sometimes never heard from again.
 """
 
 import time
@@ -12,7 +14,7 @@ import time
 import pytest
 from ros_harness import lockstep_cell
 from storm_ros import topics
-from storm_ros.cell import Cell
+from storm_ros.cell import Cell, UDP_ONLY
 from storm_ros.demo import load_goals
 from storm_ros.nodes.diagnostics import INPUT_CHECK_PERIOD, INPUT_TIMEOUT
 
@@ -35,7 +37,7 @@ REPORT_WAIT = 5.0
 
 @pytest.fixture(scope='module')
 def cell(tmp_path_factory):
-    with lockstep_cell(tmp_path_factory.mktemp('fault_logs')) as running:
+    with lockstep_cell(tmp_path_factory.mktemp('fault_logs'), env=UDP_ONLY) as running:
         yield running
 
 
@@ -109,7 +111,12 @@ def test_a_killed_node_is_reported_and_a_restart_recovers(cell, node, goal_index
                          120.0, 'the new simulator to follow commands')
         print(f'restarted controller tracking after {time.monotonic() - restarted_at:.1f} s')
     if node == 'pointcloud_filter':
-        monitor.wait_for_scene(120.0, after=scenes)  # the scene captured again
+        try:
+            monitor.wait_for_scene(120.0, after=scenes)  # the scene captured again
+        except TimeoutError as exc:
+            raise AssertionError(f'{exc}: the filter says '
+                                 f'{monitor.status_values("/pointcloud_filter")}\n'
+                                 f'{log_tails(running)}') from exc
     monitor.send_goal_until_accepted(goal['position'], goal['orientation'], 240.0)
     # From wherever the arm braked (it depends on the machine's pace): more time than a
     # fresh cell's reaching test gives.

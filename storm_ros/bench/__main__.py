@@ -14,6 +14,7 @@ BENCHMARKS = {
     'loop': 'the whole cell in realtime: planner rate, command latency, particles at 100 Hz',
     'recorder': 'bag_recorder during the realtime demo: messages received, written, lost',
     'starvation': 'the realtime cell while a busy process takes one core for 10 s mid-motion',
+    'restarts': 'restarts after kill -9: a restarted node never heard, shared memory vs UDP',
 }
 
 
