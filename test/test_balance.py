@@ -9,10 +9,12 @@ import numpy as np
 import pytest
 from ros_harness import fresh_domain_id
 from storm_ros import topics
+from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.control.reference import JointCommand
 from storm_ros.estimation.ball_tracker import BallTracker
 from storm_ros.evaluation.balance import balance_parameters, run_episodes
 from storm_ros.mpc.costs.ball import BallCost, GRAVITY
+from storm_ros.mpc.costs.stack import TERM_NAMES
 from storm_ros.mpc.planner import Planner
 from storm_ros.mpc.settings import CollisionSettings, MPPISettings
 from storm_ros.nodes.messages import seconds_to_stamp
@@ -153,6 +155,19 @@ def test_balance_terms_only_in_the_balance_task(robot):
     late = planner.controller.settings.ball_timeout + 0.01
     planner.step(late, q, np.zeros(robot.dof), np.zeros(robot.dof))
     assert not ball.active, 'an old ball estimate pauses the ball term'
+
+
+def test_a_planner_with_every_term_active_reports_all_term_names_in_order(robot):
+    q = robot.named_configurations['ready']
+    planner = Planner(updated(MPPISettings.defaults(), {'task': 'balance'}),
+                      CollisionSettings.defaults(), robot)
+    rotation, origin = planner.controller.costs.ball.tray.pose(*robot.ee_frame(q))
+    planner.set_ball(0.0, origin + rotation @ [0.05, 0.0, 0.02], np.zeros(3))
+    box = np.random.default_rng(0).uniform([0.5, -0.1, 0.3], [0.6, 0.1, 0.4], (200, 3))
+    grid = DistanceGrid.from_points(box, [-0.6, -1.0, -0.02], [1.2, 1.0, 1.2], 0.05)
+    planner.set_scene(grid.distances, grid.lower, grid.resolution, grid.occupied)
+    costs = planner.step(0.0, q, np.zeros(robot.dof), np.zeros(robot.dof)).costs
+    assert tuple(costs) == TERM_NAMES, 'the worker carries TERM_NAMES only, in this order'
 
 
 def test_tracker_estimates_velocity_better_than_differences_and_refuses_bad_input():

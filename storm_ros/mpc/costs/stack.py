@@ -26,6 +26,9 @@ from storm_ros.robot.model import RobotKinematics
 import torch
 
 CollisionTerm = Callable[[CheckedRollout], torch.Tensor]
+TERM_NAMES = ('pose', 'stop', 'velocity', 'joint_limits', 'manipulability',
+              'self_collision', 'scene_collision', 'tray_tilt', 'ball')
+"""Every weighted term a CostStack can report, in the order it reports them."""
 
 
 class CostStack:
@@ -64,8 +67,9 @@ class CostStack:
         """
         Return the active weighted terms as calls {name: () -> (K, H)}, in order.
 
-        The checked steps of the collision terms are built here, once for both
-        (``scripts/bench mppi`` times each call and that step apart).
+        The names are a subsequence of ``TERM_NAMES``. The checked steps of the
+        collision terms are built here, once for both (``scripts/bench mppi``
+        times each call and that step apart).
         """
         k, h = rollout.shape
         s = settings
