@@ -4,8 +4,10 @@ import dataclasses
 
 import numpy as np
 import pytest
+from storm_ros.mpc.controller import BEST_ROLLOUTS, Plan
 from storm_ros.mpc.settings import CollisionSettings, MPPISettings
-from storm_ros.mpc.worker import PlannerWorker
+from storm_ros.mpc.worker import (
+    PlannerWorker, read_plan_fields, shared_layout, SharedArrays, write_plan)
 import torch
 
 TIMEOUT = 60.0
@@ -35,6 +37,32 @@ def test_a_request_comes_back_as_the_plan_of_that_state(robot, worker):
     assert plan.mean_q.shape == (SETTINGS.horizon, robot.dof)
     assert np.all(np.isfinite(plan.qdd)) and np.any(plan.qdd != 0.0)
     assert plan.costs['pose'] > 0.0 and plan.compute_time > 0.0
+
+
+def test_every_plan_field_crosses_the_shared_memory_unchanged():
+    """A shorter horizon and fewer best rollouts than the layout's maximum, two cost terms."""
+    rng = np.random.default_rng(0)
+    n, h = 7, 12
+    plan = Plan(time=1.25, q=rng.normal(size=n), qd=rng.normal(size=n), qdd=rng.normal(size=n),
+                ee_position=rng.normal(size=3), ee_quaternion=rng.normal(size=4),
+                step_times=np.arange(1, h + 1) * 0.02, mean_q=rng.normal(size=(h, n)),
+                mean_qd=rng.normal(size=(h, n)), mean_qdd=rng.normal(size=(h, n)),
+                best_ee_positions=rng.normal(size=(2, h, 3)),
+                costs={'pose': 3.5, 'stop': 0.25}, total_cost=4.0, holding=True)
+    shared = SharedArrays(shared_layout(n, max_horizon=30, max_grid_voxels=8))
+    try:
+        write_plan(shared, plan)
+        back = Plan(**read_plan_fields(shared))
+    finally:
+        shared.close(unlink=True)
+    assert back.best_ee_positions.shape == (BEST_ROLLOUTS, h, 3)
+    np.testing.assert_array_equal(back.best_ee_positions[:2], plan.best_ee_positions)
+    assert np.all(np.isnan(back.best_ee_positions[2:])), 'rows past the cheapest k'
+    for item in dataclasses.fields(Plan):
+        if item.name != 'best_ee_positions':
+            np.testing.assert_array_equal(getattr(back, item.name), getattr(plan, item.name),
+                                          err_msg=item.name)
+    assert (back.restarted, back.holding) == (False, True)
 
 
 def test_settings_reach_the_worker_before_its_next_step(robot, worker):

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from storm_ros.control.reference import JointCommand
-from storm_ros.mpc.costs.stack import CollisionTerm, CostStack
+from storm_ros.mpc.costs.stack import CollisionTerm, CostStack, TERM_NAMES
 from storm_ros.mpc.rollout import integrate, Rollout
 from storm_ros.mpc.sampling import NoiseSampler
 from storm_ros.mpc.schedule import resample, shift_in_time, start_times, time_steps
@@ -42,26 +42,33 @@ class Plan:
 
     time: the state time the plan starts at (s); q, qd, qdd (n,): the desired
     state at ``time`` and the acceleration to hold over the next control
-    period. step_times (H,): end time of every horizon step relative to
-    ``time``; mean_q/mean_qd/mean_qdd (H, n): the mean trajectory after the
-    update. best_ee_positions (k, H, 3): end-effector paths of the k <=
-    BEST_ROLLOUTS cheapest rollouts (base frame, m). costs: each weighted cost
-    term of the cheapest rollout summed over the horizon; total_cost: its
-    discounted total. restarted: the planner started a new episode at this
-    step; holding: it holds the pose (no goal since its start or restart)
-    (both set by storm_ros.mpc.planner).
+    period; ee_position (3,) m and ee_quaternion (4,) x y z w: the end
+    effector at q (base frame). step_times (H,): end time of every horizon
+    step relative to ``time``; mean_q/mean_qd/mean_qdd (H, n): the mean
+    trajectory after the update. best_ee_positions (k, H, 3): end-effector
+    paths of the k <= BEST_ROLLOUTS cheapest rollouts (base frame, m). costs:
+    each weighted cost term of the cheapest rollout summed over the horizon;
+    total_cost: its discounted total. restarted: the planner started a new
+    episode at this step; holding: it holds the pose (no goal since its start
+    or restart) (both set by storm_ros.mpc.planner).
+
+    Each field's metadata gives its largest shape ('n' joints, 'H' horizon
+    steps; none: a scalar) or, for ``costs``, its key names: the planner
+    worker's shared memory is laid out from them (storm_ros.mpc.worker).
     """
 
     time: float
-    q: np.ndarray
-    qd: np.ndarray
-    qdd: np.ndarray
-    step_times: np.ndarray
-    mean_q: np.ndarray
-    mean_qd: np.ndarray
-    mean_qdd: np.ndarray
-    best_ee_positions: np.ndarray
-    costs: dict[str, float]
+    q: np.ndarray = field(metadata={'shape': ('n',)})
+    qd: np.ndarray = field(metadata={'shape': ('n',)})
+    qdd: np.ndarray = field(metadata={'shape': ('n',)})
+    ee_position: np.ndarray = field(metadata={'shape': (3,)})
+    ee_quaternion: np.ndarray = field(metadata={'shape': (4,)})
+    step_times: np.ndarray = field(metadata={'shape': ('H',)})
+    mean_q: np.ndarray = field(metadata={'shape': ('H', 'n')})
+    mean_qd: np.ndarray = field(metadata={'shape': ('H', 'n')})
+    mean_qdd: np.ndarray = field(metadata={'shape': ('H', 'n')})
+    best_ee_positions: np.ndarray = field(metadata={'shape': (BEST_ROLLOUTS, 'H', 3)})
+    costs: dict[str, float] = field(metadata={'names': TERM_NAMES})
     total_cost: float
     restarted: bool = field(default=False, kw_only=True)
     holding: bool = field(default=False, kw_only=True)
@@ -271,8 +278,11 @@ class MPPIController:
                          self.dt)
         cheapest = torch.topk(total, min(BEST_ROLLOUTS, k), largest=False).indices
         ee = rollout.kinematics.ee_position.reshape(k, h, 3)[cheapest]
+        q = np.asarray(state.q, float).copy()
+        ee_position, ee_quaternion = self.robot.ee_pose(q)
         return Plan(
-            time=t, q=np.asarray(state.q, float).copy(), qd=np.asarray(state.qd, float).copy(),
+            time=t, q=q, qd=np.asarray(state.qd, float).copy(),
+            ee_position=ee_position, ee_quaternion=ee_quaternion,
             qdd=self.mean[0].double().cpu().numpy(),
             step_times=torch.cumsum(self.dt64, 0).numpy(),
             mean_q=mean.q[0].double().cpu().numpy(), mean_qd=mean.qd[0].double().cpu().numpy(),

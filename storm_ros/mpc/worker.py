@@ -8,7 +8,7 @@ arrays cross through one shared-memory block: the scene distance grid one way,
 the planned trajectory and rollouts the other. Nothing large is pickled per step.
 """
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 import multiprocessing
 from multiprocessing import shared_memory
 import threading
@@ -17,10 +17,7 @@ import traceback
 
 import numpy as np
 from storm_ros.gc_freeze import freeze_start_up_objects
-from storm_ros.mpc.controller import BEST_ROLLOUTS, Plan
-
-COST_TERMS = ('pose', 'stop', 'velocity', 'joint_limits', 'manipulability',
-              'self_collision', 'scene_collision', 'tray_tilt', 'ball')
+from storm_ros.mpc.controller import Plan
 
 
 @dataclass
@@ -66,14 +63,47 @@ class SharedArrays:
 
 
 def shared_layout(dof: int, max_horizon: int, max_grid_voxels: int) -> dict:
-    """Return the shared-memory layout for a robot with dof joints."""
-    return {
-        'state': (2 + 3 * dof,), 'start': (1 + 2 * dof,),
-        'qdd': (dof,), 'horizon': (1,), 'episode': (2,), 'step_times': (max_horizon,),
-        'mean_q': (max_horizon, dof), 'mean_qd': (max_horizon, dof),
-        'mean_qdd': (max_horizon, dof), 'best_ee': (BEST_ROLLOUTS, max_horizon, 3),
-        'costs': (len(COST_TERMS) + 1,), 'grid_header': (7,), 'grid': (max_grid_voxels,),
-    }
+    """Return the shared-memory layout for a robot with dof joints (Plan's from its fields)."""
+    layout = {'state': (2 + 3 * dof,), 'horizon': (1,), 'grid_header': (7,),
+              'grid': (max_grid_voxels,)}
+    sizes = {'n': dof, 'H': max_horizon}
+    for item in fields(Plan):
+        if 'names' in item.metadata:
+            shape = (len(item.metadata['names']),)
+        else:
+            shape = tuple(sizes.get(axis, axis) for axis in item.metadata.get('shape', (1,)))
+        layout[f'plan.{item.name}'] = shape
+    return layout
+
+
+def write_plan(shared, plan: Plan) -> None:
+    """Copy every field of ``plan`` into the shared arrays (unused entries NaN)."""
+    shared['horizon'][0] = len(plan.step_times)
+    for item in fields(Plan):
+        value = getattr(plan, item.name)
+        if 'names' in item.metadata:
+            value = [value.get(name, np.nan) for name in item.metadata['names']]
+        value = np.atleast_1d(np.asarray(value, float))
+        target = shared[f'plan.{item.name}']
+        target[...] = np.nan
+        target[tuple(slice(0, size) for size in value.shape)] = value
+
+
+def read_plan_fields(shared) -> dict:
+    """Return the Plan fields written by ``write_plan`` (numpy copies)."""
+    h = int(shared['horizon'][0])
+    values = {}
+    for item in fields(Plan):
+        array = shared[f'plan.{item.name}']
+        if 'names' in item.metadata:
+            values[item.name] = {name: float(v) for name, v in zip(item.metadata['names'], array)
+                                 if not np.isnan(v)}
+        elif 'shape' in item.metadata:
+            values[item.name] = array[tuple(slice(0, h) if axis == 'H' else slice(None)
+                                            for axis in item.metadata['shape'])].copy()
+        else:
+            values[item.name] = item.type(array[0])
+    return values
 
 
 class PlannerWorker:
@@ -194,20 +224,9 @@ class PlannerWorker:
         return reply[1] if plan is None else plan
 
     def _read_plan(self, seq: int, compute_time: float, version: int) -> PlanOutput:
-        s = self.shared
-        n = self.dof
-        h = int(s['horizon'][0])
-        start = s['start'].copy()
-        costs = s['costs']
-        return PlanOutput(
-            seq=seq, state_stamp=float(s['state'][0]), time=float(start[0]), q=start[1:1 + n],
-            qd=start[1 + n:],
-            qdd=s['qdd'].copy(), step_times=s['step_times'][:h].copy(),
-            mean_q=s['mean_q'][:h].copy(), mean_qd=s['mean_qd'][:h].copy(),
-            mean_qdd=s['mean_qdd'][:h].copy(), best_ee_positions=s['best_ee'][:, :h].copy(),
-            costs={name: float(v) for name, v in zip(COST_TERMS, costs) if not np.isnan(v)},
-            total_cost=float(costs[-1]), restarted=bool(s['episode'][0]),
-            holding=bool(s['episode'][1]), compute_time=compute_time, settings_version=version)
+        return PlanOutput(seq=seq, state_stamp=float(self.shared['state'][0]),
+                          compute_time=compute_time, settings_version=version,
+                          **read_plan_fields(self.shared))
 
     def close(self, timeout: float = 5.0) -> None:
         """Stop the process and release the shared memory."""
@@ -288,23 +307,6 @@ def _handle(planner, shared, message, settings_cls, collision_cls, version):
         delay = None if np.isnan(state[1]) else float(state[1])
         plan = planner.step(float(state[0]), state[2:2 + n], state[2 + n:2 + 2 * n],
                             state[2 + 2 * n:], delay)
-        _write_plan(shared, plan)
+        write_plan(shared, plan)
         return ('plan', message[1], time.perf_counter() - start, version[0])
     raise ValueError(f'unknown message {kind!r}')
-
-
-def _write_plan(shared, plan) -> None:
-    h = len(plan.step_times)
-    shared['start'][:] = np.concatenate([[plan.time], plan.q, plan.qd])
-    shared['qdd'][:] = plan.qdd
-    shared['horizon'][0] = h
-    shared['episode'][:] = plan.restarted, plan.holding
-    shared['step_times'][:h] = plan.step_times
-    shared['mean_q'][:h] = plan.mean_q
-    shared['mean_qd'][:h] = plan.mean_qd
-    shared['mean_qdd'][:h] = plan.mean_qdd
-    best = plan.best_ee_positions
-    shared['best_ee'][:] = np.nan
-    shared['best_ee'][:len(best), :h] = best
-    shared['costs'][:] = [plan.costs.get(name, np.nan) for name in COST_TERMS] + [
-        plan.total_cost]

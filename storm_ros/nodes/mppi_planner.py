@@ -434,7 +434,7 @@ class MPPIPlannerNode(Node):
             self._delays.add(latency)
         self.reporter.count('commands')
         self.ee_publisher.publish(encode_pose_stamped(
-            plan.time, self.options.current.base_frame, *self.robot.ee_pose(plan.q)))
+            plan.time, self.options.current.base_frame, plan.ee_position, plan.ee_quaternion))
         if plan.time - self._last_markers >= self.options.current.markers_period:
             self._last_markers = plan.time
             self.marker_publisher.publish(self._markers(plan, seconds_to_stamp(plan.time)))
