@@ -140,3 +140,36 @@ def test_a_fresh_state_after_a_gap_is_commanded_while_the_clock_stands(robot):
     finally:
         peer.close()
         process.stop()
+
+
+def test_a_simulator_waiting_between_the_planner_s_ticks_is_named(robot):
+    """A lockstep simulator at 0.01 s waits at 1.11 s; a planner at 0.02 s never plans it."""
+    domain = fresh_domain_id()
+    process = NodeProcess('mppi_planner', domain, {'use_sim_time': True,
+                                                   'control_period': 0.02})
+    peer = Peer(domain)
+    try:
+        clock = peer.node.create_publisher(Clock, topics.CLOCK, RELIABLE)
+        states = peer.node.create_publisher(JointState, topics.FILTERED_JOINT_STATES, SENSOR)
+        peer.wait_for(lambda: 'mppi_planner ready' in process.output(), 120.0, 'ready')
+        peer.wait_for(lambda: states.get_subscription_count() > 0, 30.0, 'the planner')
+
+        def tick(t: float) -> None:
+            clock.publish(Clock(clock=seconds_to_stamp(t)))
+            states.publish(make_joint_state(robot.joint_names, seconds_to_stamp(t),
+                                            robot.ready, np.zeros(robot.dof)))
+            peer.spin_for(0.05)
+
+        for k in range(11):
+            tick(1.0 + 0.01 * k)
+        for _ in range(10):  # waiting at 1.10 s, a tick of both: no mismatch
+            tick(1.1)
+        assert 'control_period' not in process.output()
+        for _ in range(10):
+            tick(1.11)
+        lines = [line for line in process.output().splitlines() if 'control_period' in line]
+        assert len(lines) == 1 and 'waits at t = 1.110 s' in lines[0], process.output()
+        assert process.alive()
+    finally:
+        peer.close()
+        process.stop()

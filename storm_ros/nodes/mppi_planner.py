@@ -5,7 +5,9 @@ Every filtered joint state whose stamp reaches the next control tick (a
 multiple of control_period on the ROS clock, so sim time works) is sent to the
 worker (the state is subscribed raw and read from its CDR bytes); its plan is
 published as /storm/command (CDR bytes) stamped with that state's stamp (the
-lockstep simulator waits for exactly that). Goals arrive on /goal_pose
+lockstep simulator waits for exactly that; storm_ros.mpc.tick_schedule, which
+also names a simulator waiting between this node's ticks: a control_period
+that differs from the torque_controller's). Goals arrive on /goal_pose
 (validated; a bad goal is refused and the last good one stays); a goal stamped
 later than the newest state takes effect with the first state stamped at or
 after it (storm_ros.mpc.goal.GoalSchedule: reproducible lockstep runs), any
@@ -58,6 +60,7 @@ from storm_ros.mpc.scene_schedule import SceneSchedule
 from storm_ros.mpc.settings import (
     CollisionSettings, MPPISettings, PLANNER_FILE, PLANNER_NODE)
 from storm_ros.mpc.stale_state import StaleStateWatch
+from storm_ros.mpc.tick_schedule import OFF_TICK_WAIT, PLAN, RESEND, TickSchedule
 from storm_ros.mpc.worker import PlannerWorker
 from storm_ros.nodes.cdr import encode_pose_stamped, JointStateDecoder
 from storm_ros.nodes.clock_reset import on_clock_reset
@@ -161,6 +164,7 @@ class MPPIPlannerNode(Node):
         self._plan_stamps = deque(maxlen=200)
         self._scene_ages = deque(maxlen=SCENE_AGES)  # planned state stamp - cloud stamp, s
         self._scenes = SceneSchedule()
+        self._ticks = TickSchedule(mppi.control_period)
         self._settings_accepted_at = {}
         self._settings_applied_at = {}
         self._clock_mismatch_told = False
@@ -190,9 +194,8 @@ class MPPIPlannerNode(Node):
 
     def _forget_clock_run(self) -> None:
         """Reset what is stamped on the ROS clock (caller holds the lock, or in __init__)."""
-        self._next_tick = -math.inf
+        self._ticks.clear()
         self._state_watch.clear()
-        self._overrun_tick = None
         self._waiting_state = None  # the newest state of a tick the busy worker could not take
         self._last_qdd = np.zeros(self.robot.dof)
         self._plan_stamps.clear()
@@ -225,6 +228,8 @@ class MPPIPlannerNode(Node):
     def _on_mppi_settings(self, _settings=None) -> None:
         """Send the MPPI settings to the worker (also after a governor option changed)."""
         settings = self.mppi.current
+        with self._lock:
+            self._ticks.period = settings.control_period
         self.governor.configure(self.options.current.min_particles, settings.num_particles,
                                 settings.control_period)
         self._accepted(self.worker.update_settings(settings=self._worker_settings()))
@@ -287,15 +292,18 @@ class MPPIPlannerNode(Node):
         with self._lock:
             back = self._state_watch.heard(stamp, self.options.current.stale_state_timeout)
             stale = self._state_watch.stale
-            tick = self._next_tick
-            plan = self._last_plan
+            plan, tick = self._last_plan, self._ticks.next_tick
+            action = self._ticks.classify(stamp, None if plan is None else plan.state_stamp)
         if back:
             self._log_fresh()
-        if stamp + 1e-6 < tick:
-            if plan is not None and abs(plan.state_stamp - stamp) < 1e-6 and not stale:
-                # The lockstep simulator re-sends a tick's state while it waits:
-                # the command for it may have been lost, send it again.
-                self.command_publisher.publish(self._command(plan))
+        if action == RESEND and not stale:
+            self.command_publisher.publish(self._command(plan))  # the first may have been lost
+        elif action == OFF_TICK_WAIT:
+            self.reporter.fault('control period', f'the simulator waits at t = {stamp:.3f} s, '
+                                f'between two ticks of this planner (control_period '
+                                f'{self._ticks.period} s): in lockstep '
+                                'torque_controller.control_period must be the same')
+        if action != PLAN:
             return
         if self.worker.busy_with is not None:
             self._overrun(tick, data)
@@ -309,8 +317,7 @@ class MPPIPlannerNode(Node):
             return
         with self._lock:
             self._last_q = q
-            period = self.mppi.current.control_period
-            self._next_tick = (math.floor(stamp / period + 1e-6) + 1) * period
+            self._ticks.started(stamp)
             qdd = self._last_qdd
             self._delay = self._delays.delay(self.options.current.delay_compensation)
             delay = self._delay
@@ -324,7 +331,7 @@ class MPPIPlannerNode(Node):
             self.worker.set_scene(scene[1])
         if self.worker.request(stamp, q, qd, qdd, delay) is None:
             with self._lock:
-                self._next_tick = tick
+                self._ticks.refused(tick)
             self._overrun(tick, data)
 
     def _overrun(self, tick: float, data: bytes) -> None:
@@ -337,8 +344,8 @@ class MPPIPlannerNode(Node):
         """
         with self._lock:
             self._waiting_state = data
-        if tick != self._overrun_tick:
-            self._overrun_tick = tick
+            first = self._ticks.first_overrun(tick)
+        if first:
             self.reporter.fault('overrun', 'planner still busy at a control tick: tick delayed',
                                 rejected=False)
 
