@@ -30,7 +30,7 @@ from rclpy.parameter import Parameter
 from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
-from storm_ros import topics
+from storm_ros import status_keys, topics
 from storm_ros.collision.clearance import Clearance
 from storm_ros.nodes.diagnostics import SILENT_KEY
 from storm_ros.nodes.launch import SPIN_TIMEOUT
@@ -168,7 +168,8 @@ class CellMonitor:
 
     def scene_clouds(self) -> int:
         """Return how many scene clouds the planner has built a grid from (its diagnostics)."""
-        return int(self.status_values('/mppi_planner').get('scene clouds', 0))
+        planner = self.status_values(status_keys.PLANNER_NODE)
+        return int(planner.get(status_keys.SCENE_CLOUDS, 0))
 
     def wait_for_scene(self, timeout: float, after: int = 0) -> None:
         """Wait (wall s) until the planner has built a grid from more than ``after`` clouds."""
@@ -191,7 +192,8 @@ class CellMonitor:
         has matched this publisher is lost. Raises TimeoutError.
         """
         def accepted() -> int:
-            return int(self.status_values('/mppi_planner').get('goals accepted', 0))
+            return int(self.status_values(status_keys.PLANNER_NODE).get(
+                status_keys.GOALS_ACCEPTED, 0))
         before = accepted()
         end = time.monotonic() + wall_timeout
         while time.monotonic() < end:
@@ -263,10 +265,11 @@ class CellMonitor:
 
     def planner_latency(self) -> str:
         """Return the planner's reported latency 'median / p95 ms'."""
-        values = self.status_values('mppi_planner/controller')
-        if 'latency_median_ms' not in values:
+        values = self.status_values(status_keys.PLANNER)
+        median, p95 = (status_keys.WORKER_STEP % stat for stat in ('median', 'p95'))
+        if median not in values:
             return 'n/a'
-        return f'{values["latency_median_ms"]} / {values["latency_p95_ms"]} ms'
+        return f'{values[median]} / {values[p95]} ms'
 
     def call(self, service_type, name: str, request, timeout: float = 30.0):
         """Call a service of the cell and return its response (TimeoutError if none)."""

@@ -16,8 +16,10 @@ from datetime import datetime
 import random
 import time
 
+from storm_ros import status_keys
 from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor
+from storm_ros.control.controller import ACCEPTED, STALE
 from storm_ros.data import load_yaml
 from storm_ros.settings import parameter_file_values
 
@@ -74,14 +76,15 @@ def stale_command_hint(simulator: dict[str, str]) -> str | None:
     simulator: the torque_controller's diagnostic values (commands_stale,
     commands_accepted, command_latency_median_ms, ...).
     """
-    stale = int(simulator.get('commands_stale', 0))
-    accepted = int(simulator.get('commands_accepted', 0))
+    stale = int(simulator.get(status_keys.COMMANDS % STALE, 0))
+    accepted = int(simulator.get(status_keys.COMMANDS % ACCEPTED, 0))
     if stale <= accepted:
         return None
     return (f'{stale} of {stale + accepted} well-formed commands arrived past their usable '
             f"end (the controller's trajectory_timeout; median latency "
-            f'{simulator.get("command_latency_median_ms", "n/a")} ms): the planner cannot keep '
-            'up in real time here; try fewer num_particles or scripts/demo --lockstep')
+            f'{simulator.get(status_keys.COMMAND_LATENCY % "median", "n/a")} ms): the planner '
+            'cannot keep up in real time here; try fewer num_particles or scripts/demo '
+            '--lockstep')
 
 
 def main(argv=None) -> int:
@@ -109,7 +112,7 @@ def main(argv=None) -> int:
         reached = sum(r.time_to_reach is not None for r in results)
         print(f'{reached}/{len(results)} goals reached; smallest clearance '
               f'{1e3 * min(r.min_clearance for r in results):.1f} mm')
-        hint = stale_command_hint(monitor.status_values('simulator'))
+        hint = stale_command_hint(monitor.status_values(status_keys.SIMULATOR))
         if hint is not None:
             print(hint)
         return 0 if reached == len(results) else 1

@@ -6,7 +6,7 @@ from pathlib import Path
 PACKAGE = Path(__file__).resolve().parents[1] / 'storm_ros'
 CORE_PACKAGES = ('bag', 'collision', 'control', 'estimation', 'mpc', 'perception', 'robot',
                  'sim')
-CORE_MODULES = ('camera', 'data', 'gc_freeze', 'runtime', 'settings', 'topics')
+CORE_MODULES = ('camera', 'data', 'gc_freeze', 'runtime', 'settings', 'status_keys', 'topics')
 """The core: unit-tested without ROS; what the nodes and the tooling build on."""
 TOOLING = ('storm_ros.bench', 'storm_ros.cell', 'storm_ros.cell_monitor', 'storm_ros.demo',
            'storm_ros.evaluation', 'storm_ros.parameter_docs')

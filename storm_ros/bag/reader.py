@@ -12,10 +12,8 @@ from pathlib import Path
 
 import numpy as np
 from rosbags.highlevel import AnyReader
-from storm_ros import topics
+from storm_ros import status_keys, topics
 from storm_ros.mpc.goal import goal_takes_effect_at
-
-PLANNER_STATUS = 'mppi_planner/controller'
 
 
 @dataclass
@@ -109,8 +107,8 @@ def _planner_latencies(msg) -> list[tuple[float, float]]:
     """Return (stamp s, latency ms) of every iteration a planner diagnostics message lists."""
     out = []
     for status in msg.status:
-        if status.name.endswith(PLANNER_STATUS):
+        if status.name.endswith(status_keys.PLANNER):
             values = {kv.key: kv.value for kv in status.values}
-            listed = values.get('latencies_ms', '').split()
+            listed = values.get(status_keys.WORKER_STEPS, '').split()
             out += [(_stamp(msg.header), float(v)) for v in listed]
     return out

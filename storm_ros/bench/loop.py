@@ -16,6 +16,7 @@ import random
 import time
 
 import numpy as np
+from storm_ros import status_keys
 from storm_ros.bench.cpu import CpuWindow
 from storm_ros.bench.timing import machine
 from storm_ros.cell import Cell
@@ -63,17 +64,19 @@ def run(args) -> None:
                                if start <= t <= start + args.window])
             rate = (len(stamps) - 1) / (stamps[-1] - stamps[0]) if len(stamps) > 1 else 0.0
             time.sleep(1.5)  # diagnostics are published once per second
-            controller = monitor.status_values('simulator')
-            planner = monitor.status_values('mppi_planner/controller')
+            controller = monitor.status_values(status_keys.SIMULATOR)
+            planner = monitor.status_values(status_keys.PLANNER)
+            latency, step, start_error = (
+                [values.get(key % stat, 'n/a') for stat in ('median', 'p95')]
+                for values, key in ((controller, status_keys.COMMAND_LATENCY),
+                                    (planner, status_keys.WORKER_STEP),
+                                    (controller, status_keys.START_ERROR)))
             print(f'particles {count:5d}  commands {rate:6.1f} Hz  latency state->controller '
-                  f'median {controller.get("command_latency_median_ms", "n/a")} ms '
-                  f'p95 {controller.get("command_latency_p95_ms", "n/a")} ms  worker step '
-                  f'median {planner.get("latency_median_ms", "n/a")} ms '
-                  f'p95 {planner.get("latency_p95_ms", "n/a")} ms  real-time factor '
-                  f'{controller.get("real_time_factor", "n/a")}  start delay '
-                  f'{planner.get("start_delay_ms", "n/a")} ms, start error median '
-                  f'{controller.get("start_error_median_mm", "n/a")} mm p95 '
-                  f'{controller.get("start_error_p95_mm", "n/a")} mm', flush=True)
+                  f'median {latency[0]} ms p95 {latency[1]} ms  worker step median {step[0]} '
+                  f'ms p95 {step[1]} ms  real-time factor '
+                  f'{controller.get(status_keys.REAL_TIME_FACTOR, "n/a")}  start delay '
+                  f'{planner.get(status_keys.START_DELAY, "n/a")} ms, start error median '
+                  f'{start_error[0]} mm p95 {start_error[1]} mm', flush=True)
             plumbing = sum(v for k, v in shares.items() if k != 'mppi_planner child')
             print('    CPU % of one core: ' + ', '.join(
                 f'{name} {100 * share:.0f}' for name, share in shares.items())

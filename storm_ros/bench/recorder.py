@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 from rosbags.highlevel import AnyReader
-from storm_ros import topics
+from storm_ros import status_keys, topics
 from storm_ros.bench.timing import machine
 from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor
@@ -77,7 +77,7 @@ def run(args) -> None:
         if topic == STAMPED_STREAM:
             stamps = stream_stamps(bag, topic)
             lost = str(int(np.sum(np.round(np.diff(stamps) / SIM_STEP) - 1)))
-        published = counters.get(PUBLISHED.get(topic), {}).get('published', '')
+        published = counters.get(PUBLISHED.get(topic), {}).get(status_keys.PUBLISHED, '')
         received = counters['bag_recorder'].get(topic, 'n/a')
         print(f'{topic:32s} {published:>10s} {received:>10s} {count:10d} {lost:>18s}')
     print("* published, received: the nodes' last diagnostics, up to a second before the end")

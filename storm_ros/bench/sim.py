@@ -27,7 +27,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, PointCloud2
-from storm_ros import topics
+from storm_ros import status_keys, topics
 from storm_ros.bench.timing import machine, measure
 from storm_ros.camera import load_camera_settings
 from storm_ros.nodes.messages import seconds_to_stamp, xyz_to_cloud
@@ -193,9 +193,9 @@ def run(args) -> None:
     for domain, (busy, rate) in enumerate(cases, start=150 + os.getpid() % 40):
         with BusyCore(busy):
             readings = node_realtime(args.seconds, rate, domain)
-        rates = np.array([float(r['physics_rate_hz']) for r in readings])
+        rates = np.array([float(r[status_keys.PHYSICS_RATE]) for r in readings])
         first, last = readings[0], readings[-1]
-        overall = ((float(last['sim_time']) - float(first['sim_time']))
+        overall = ((float(last[status_keys.SIM_TIME]) - float(first[status_keys.SIM_TIME]))
                    / (last['wall'] - first['wall']))
         print(f'node realtime {label(busy, rate)}  physics rate (Hz) {summary(rates)}')
         print(f'node realtime {label(busy, rate)}  real-time factor over '

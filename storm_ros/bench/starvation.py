@@ -19,13 +19,19 @@ import sys
 import time
 
 import numpy as np
+from storm_ros import status_keys
 from storm_ros.bench.timing import machine
 from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor
+from storm_ros.control.controller import ACCEPTED, STALE
 from storm_ros.demo import load_goals, REALTIME_FILE
 from storm_ros.settings import parameter_file_values
+from storm_ros.sim.cell import STEP_COUNTERS
 
 
+COUNTERS = (status_keys.COMMANDS % ACCEPTED, status_keys.COMMANDS % STALE,
+            status_keys.WATCHDOG_BRAKES)
+"""The simulator's counters each phase reports the increase of."""
 WARM_UP = 2.0
 """Wall time (s) between the first goal and the first phase: the start-up is not measured."""
 
@@ -56,9 +62,8 @@ class PhaseMeter:
         self.counters = self._counters()
 
     def _counters(self) -> dict:
-        values = self.monitor.status_values('simulator')
-        return {key: int(values.get(key, 0))
-                for key in ('commands_accepted', 'commands_stale', 'watchdog_brakes')}
+        values = self.monitor.status_values(status_keys.SIMULATOR)
+        return {key: int(values.get(key, 0)) for key in COUNTERS}
 
     def line(self, name: str) -> str:
         wall, sim = time.monotonic() - self.wall, self.monitor.sim_time() - self.sim
@@ -66,13 +71,13 @@ class PhaseMeter:
                            if self.sim <= t <= self.sim + sim])
         rate = (len(stamps) - 1) / (stamps[-1] - stamps[0]) if len(stamps) > 1 else 0.0
         counters = {k: v - self.counters[k] for k, v in self._counters().items()}
-        planner = self.monitor.status_values('mppi_planner/controller')
+        accepted, stale, brakes = (counters[key] for key in COUNTERS)
+        planner = self.monitor.status_values(status_keys.PLANNER)
+        step = [planner.get(status_keys.WORKER_STEP % stat, 'n/a') for stat in ('median', 'p95')]
         return (f'{name:7s} {wall:5.1f} s wall  real-time factor {sim / wall:5.2f}  commands '
-                f'{rate:5.1f} Hz  accepted {counters["commands_accepted"]:5d}  stale '
-                f'{counters["commands_stale"]:4d}  brakes {counters["watchdog_brakes"]:3d}'
-                f'  worker step median {planner.get("latency_median_ms", "n/a")} ms p95 '
-                f'{planner.get("latency_p95_ms", "n/a")} ms  particles '
-                f'{planner.get("particles_in_use", "n/a")}')
+                f'{rate:5.1f} Hz  accepted {accepted:5d}  stale {stale:4d}  brakes {brakes:3d}'
+                f'  worker step median {step[0]} ms p95 {step[1]} ms  particles '
+                f'{planner.get(status_keys.PARTICLES_IN_USE, "n/a")}')
 
 
 def run_phase(monitor: CellMonitor, name: str, seconds: float) -> None:
@@ -115,9 +120,9 @@ def run(args) -> int:
                  else 'not reached') + f', {1e3 * position_error:.2f} mm, '
               f'{quaternion_error:.3f} %')
         time.sleep(1.5)  # the simulator's diagnostics come once per second
-        values = monitor.status_values('simulator')
-        faults = {key: int(values[key]) for key in (
-            'obstacle_contact_steps', 'self_contact_steps', 'limit_violation_steps')}
+        values = monitor.status_values(status_keys.SIMULATOR)
+        faults = {key: int(values[key])
+                  for key in (status_keys.STEPS % name for name in STEP_COUNTERS)}
         print('safety: ' + ', '.join(f'{key} {n}' for key, n in faults.items()))
         return 0 if reached is not None and not any(faults.values()) else 1
     finally:

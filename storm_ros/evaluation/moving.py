@@ -32,6 +32,7 @@ import random
 
 from matplotlib.figure import Figure
 import numpy as np
+from storm_ros import status_keys
 from storm_ros.bag.metrics import format_table, write_csv
 from storm_ros.cell import Cell
 from storm_ros.cell_monitor import CellMonitor, GOAL_LEAD
@@ -118,10 +119,10 @@ class CrossingCell:
     def contact_steps(self, at_least: float) -> int:
         """Return the simulator's obstacle-contact steps (diagnostics of sim time >= at_least)."""
         def fresh():
-            values = self.monitor.status_values('simulator')
-            return values if float(values.get('sim_time', -1.0)) >= at_least else None
+            values = self.monitor.status_values(status_keys.SIMULATOR)
+            return values if float(values.get(status_keys.SIM_TIME, -1.0)) >= at_least else None
         return int(self.monitor.wait_for(fresh, 60.0, 'simulator diagnostics')[
-            'obstacle_contact_steps'])
+            status_keys.STEPS % 'obstacle_contact'])
 
     def cross(self, goal: dict, settle: float, index: int = 0,
               reset: bool = True) -> CrossingTrial:
@@ -147,18 +148,18 @@ class CrossingCell:
         reached = monitor.wait_until_reached(goal, settle, **BACK_AT_GOAL)
         end = monitor.sim_time()
         position_error = monitor.goal_errors(goal)[0]
-        planner = monitor.status_values('mppi_planner/controller')
-        if not reset and planner.get('goal_applied_at') != f'{stamp:.3f}':
+        planner = monitor.status_values(status_keys.PLANNER)
+        if not reset and planner.get(status_keys.GOAL_APPLIED_AT) != f'{stamp:.3f}':
             raise RuntimeError(f'the goal stamped {stamp} s took effect at '
-                               f'{planner.get("goal_applied_at")} s')
+                               f'{planner.get(status_keys.GOAL_APPLIED_AT)} s')
         speed = round(float(np.linalg.norm(self.box.velocity)), 6)
         return CrossingTrial(
             speed, index, self.contact_steps(end) - before,
             1e3 * monitor.min_clearance_since(start),
             float('nan') if reached is None else max(reached - passed, 0.0),
             1e3 * position_error,
-            float(planner.get('scene_age_median_ms', 'nan')),
-            float(planner.get('scene_age_p95_ms', 'nan')))
+            float(planner.get(status_keys.SCENE_AGE % 'median', 'nan')),
+            float(planner.get(status_keys.SCENE_AGE % 'p95', 'nan')))
 
     def close(self) -> None:
         self.monitor.close()

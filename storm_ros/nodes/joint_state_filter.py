@@ -21,7 +21,7 @@ Silence on either input is reported in /diagnostics.
 
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
-from storm_ros import topics
+from storm_ros import status_keys, topics
 from storm_ros.estimation.joint_state_filter import (
     JointStateFilterSettings, PredictiveEmaFilter, StampError)
 from storm_ros.estimation.lockstep_order import LockstepOrder
@@ -125,7 +125,7 @@ class JointStateFilterNode(Node):
             msg.header_stamp, state.position, state.velocity, () if effort is None else effort))
         self.publisher.publish(self._last_output[1])
         self._order.published(stamp)
-        self.reporter.count('published')
+        self.reporter.count(status_keys.PUBLISHED)
 
     def _on_command(self, data: bytes) -> None:
         self.reporter.heard(topics.COMMAND)

@@ -49,7 +49,7 @@ import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import ColorRGBA, Header
-from storm_ros import topics
+from storm_ros import status_keys, topics
 from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.estimation.ball_tracker import BallTracker
 from storm_ros.mpc.delay import DelayEstimator, parse_delay
@@ -256,7 +256,7 @@ class MPPIPlannerNode(Node):
         with self._lock:
             newest = self._state_watch.last
             when = self._goals.offer(stamp, goal, newest)
-        self.reporter.count('goals accepted')
+        self.reporter.count(status_keys.GOALS_ACCEPTED)
         if when == GOAL_WAITS:
             self.reporter.log('goal waits', f'goal waits for its stamp, {stamp:.3f} s')
             return
@@ -382,7 +382,7 @@ class MPPIPlannerNode(Node):
         with self._lock:
             self._scenes.offer(stamp_to_seconds(msg.header.stamp), grid, self._state_watch.last)
         self.settled_publisher.publish(msg.header)
-        self.reporter.count('scene clouds')
+        self.reporter.count(status_keys.SCENE_CLOUDS)
         self.reporter.log('scene grid', f'scene grid from {len(points)} points: {grid.occupied} '
                           f'occupied voxels of {grid.distances.size}, built in '
                           f'{1e3 * (time.perf_counter() - start):.0f} ms')
@@ -517,9 +517,9 @@ class MPPIPlannerNode(Node):
         if not self.worker.alive():
             status, level = 'worker process died', DiagnosticStatus.ERROR
         values = {'status': status}
-        values.update(median_and_p95('latency_%s_ms', times))
-        values['latencies_ms'] = ' '.join(f'{1e3 * t:.2f}' for t in unreported)
-        values.update(median_and_p95('scene_age_%s_ms', scene_ages, digits=1))
+        values.update(median_and_p95(status_keys.WORKER_STEP, times))
+        values[status_keys.WORKER_STEPS] = ' '.join(f'{1e3 * t:.2f}' for t in unreported)
+        values.update(median_and_p95(status_keys.SCENE_AGE, scene_ages, digits=1))
         if len(stamps) > 1 and stamps[-1] > stamps[0]:
             values['rate_hz'] = f'{(len(stamps) - 1) / (stamps[-1] - stamps[0]):.1f}'
         if plan is not None:
@@ -529,10 +529,11 @@ class MPPIPlannerNode(Node):
             values['settings_accepted_at'] = f'{accepted.get(version, 0.0):.3f}'
             values['settings_applied_at'] = f'{applied.get(version, 0.0):.3f}'
         values['pose_position_weight'] = str(self.mppi.current.pose_position_weight)
-        values['start_delay_ms'] = 'off' if self._delay is None else f'{1e3 * self._delay:.1f}'
-        values['particles_in_use'] = str(self._worker_settings().num_particles)
+        delay = 'off' if self._delay is None else f'{1e3 * self._delay:.1f}'
+        values[status_keys.START_DELAY] = delay
+        values[status_keys.PARTICLES_IN_USE] = str(self._worker_settings().num_particles)
         if applied_at is not None:
-            values['goal_applied_at'] = f'{applied_at:.3f}'
+            values[status_keys.GOAL_APPLIED_AT] = f'{applied_at:.3f}'
         if waiting is not None:
             values['goal_waits_until'] = f'{waiting[0]:.3f}'
 
@@ -546,7 +547,8 @@ class MPPIPlannerNode(Node):
             values['quaternion_error_percent'] = (
                 f'{quaternion_error_percent(quaternion, goal[1]):.4f}')
         msg = DiagnosticArray(status=[DiagnosticStatus(
-            level=level, name=f'{self.get_fully_qualified_name()}/controller', message=status,
+            level=level, name=f'{self.get_fully_qualified_name()}/{status_keys.CONTROLLER}',
+            message=status,
             values=[KeyValue(key=k, value=v) for k, v in values.items()])])
         msg.header.stamp = self.get_clock().now().to_msg()
         self.diagnostics_publisher.publish(msg)

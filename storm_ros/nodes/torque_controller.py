@@ -61,7 +61,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import Header
 from std_srvs.srv import Trigger
-from storm_ros import topics
+from storm_ros import status_keys, topics
 from storm_ros.camera import CameraSettings, load_camera_settings
 from storm_ros.control.controller import (
     ACCEPTED, BRAKING, ControllerSettings, HOLDING, STALE, TRACKING)
@@ -458,8 +458,10 @@ class TorqueControllerNode(Node):
         Start error: end effector at a trajectory's first point against the
         arm's when it takes over (SimulatedCell.start_errors).
         """
-        return {**median_and_p95('command_latency_%s_ms', np.array(self._command_latency) * 1e3),
-                **median_and_p95('start_error_%s_mm', np.array(self.cell.start_errors) * 1e3)}
+        latency = np.array(self._command_latency) * 1e3
+        start_error = np.array(self.cell.start_errors) * 1e3
+        return {**median_and_p95(status_keys.COMMAND_LATENCY, latency),
+                **median_and_p95(status_keys.START_ERROR, start_error)}
 
     def _ball_values(self) -> dict:
         if not self._has_ball:
@@ -472,10 +474,11 @@ class TorqueControllerNode(Node):
         rate, factor = self._meter.read(self._physics_steps, cell.time)
         controller, contacts = cell.controller, cell.contacts
         values = {
-            'mode': self.settings.mode, 'sim_time': f'{cell.time:.3f}',
-            'physics_rate_hz': f'{rate:.1f}', 'real_time_factor': f'{factor:.3f}',
-            'watchdog_state': controller.state, 'watchdog_cause': controller.cause,
-            'watchdog_brakes': self._brakes,
+            'mode': self.settings.mode, status_keys.SIM_TIME: f'{cell.time:.3f}',
+            status_keys.PHYSICS_RATE: f'{rate:.1f}',
+            status_keys.REAL_TIME_FACTOR: f'{factor:.3f}',
+            status_keys.WATCHDOG_STATE: controller.state, 'watchdog_cause': controller.cause,
+            status_keys.WATCHDOG_BRAKES: self._brakes,
             'obstacle_contacts': contacts.obstacle, 'self_contacts': contacts.self_collision,
             'lockstep_timeouts': self._lockstep_timeouts,
             'lockstep_frames_held': self._frame_gate.held,
@@ -484,13 +487,14 @@ class TorqueControllerNode(Node):
             'camera_render_ms': f'{self._camera_ms:.2f}',
             **self._ball_values(),
             **self._latency_values(),
-            **{f'{key}_steps' if key in STEP_COUNTERS else f'commands_{key}': value
+            **{(status_keys.STEPS if key in STEP_COUNTERS else status_keys.COMMANDS) % key: value
                for key, value in sorted(cell.counters.items())}}
         fault = contacts.total > 0 or (controller.state != TRACKING and not (
             controller.state == HOLDING and controller.cause == 'reset'))
         status = DiagnosticStatus(
             level=DiagnosticStatus.WARN if fault else DiagnosticStatus.OK,
-            name=f'{self.get_fully_qualified_name()}: simulator', hardware_id='mujoco',
+            name=f'{self.get_fully_qualified_name()}: {status_keys.SIMULATOR}',
+            hardware_id='mujoco',
             message=f'watchdog {controller.state}: {controller.cause}',
             values=[KeyValue(key=key, value=str(value)) for key, value in values.items()])
         msg = DiagnosticArray(status=[status])
