@@ -99,7 +99,7 @@ def free_running(node, seconds: float, camera_rate: float | None) -> np.ndarray:
 
 
 def node_realtime(seconds: float, camera_rate: float | None, domain: int) -> list[dict]:
-    """Run the node in realtime mode; return its /diagnostics values, each with 'wall' (s)."""
+    """Run the node in realtime mode; return its simulator statuses, each with 'wall' (s)."""
     camera = ['-p', 'camera_mode:=disabled'] if camera_rate is None else [
         '-p', 'camera_mode:=stream', '-p', f'camera_rate:={camera_rate}']
     args = [sys.executable, '-m', NODE_MODULE, '--ros-args', '-p', 'mode:=realtime', *camera,
@@ -110,9 +110,15 @@ def node_realtime(seconds: float, camera_rate: float | None, domain: int) -> lis
     rclpy.init(context=context, domain_id=domain)
     node = rclpy.create_node('sim_bench_listener', context=context)
     readings = []
-    node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, lambda msg: readings.append(
-        {'wall': time.monotonic(), **{kv.key: kv.value for kv in msg.status[0].values}}),
-        RELIABLE)
+
+    def on_diagnostics(msg: DiagnosticArray) -> None:
+        readings.extend({'wall': time.monotonic(), **{kv.key: kv.value for kv in status.values}}
+                        for status in msg.status if status.name.endswith(status_keys.SIMULATOR))
+
+    node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, on_diagnostics, RELIABLE)
+    if camera_rate is not None:  # the node renders only for a subscriber
+        node.create_subscription(PointCloud2, topics.CAMERA_POINTS, lambda _: None, SENSOR,
+                                 raw=True)
     executor = SingleThreadedExecutor(context=context)
     executor.add_node(node)
     try:
