@@ -168,7 +168,7 @@ class CellMonitor:
 
     def scene_clouds(self) -> int:
         """Return how many scene clouds the planner has built a grid from (its diagnostics)."""
-        planner = self.status_values(status_keys.PLANNER_NODE)
+        planner = self.status_values(status_keys.PLANNER_REPORTER)
         return int(planner.get(status_keys.SCENE_CLOUDS, 0))
 
     def wait_for_scene(self, timeout: float, after: int = 0) -> None:
@@ -192,7 +192,7 @@ class CellMonitor:
         has matched this publisher is lost. Raises TimeoutError.
         """
         def accepted() -> int:
-            return int(self.status_values(status_keys.PLANNER_NODE).get(
+            return int(self.status_values(status_keys.PLANNER_REPORTER).get(
                 status_keys.GOALS_ACCEPTED, 0))
         before = accepted()
         end = time.monotonic() + wall_timeout

@@ -7,6 +7,8 @@ read them. A status is found by the end of its name
 (storm_ros.nodes.diagnostics.median_and_p95).
 """
 
+from storm_ros.mpc.settings import PLANNER_NODE
+
 SIMULATOR = 'simulator'
 """torque_controller's status of the simulated cell ('<node>: simulator')."""
 SIM_TIME = 'sim_time'
@@ -23,7 +25,7 @@ STEPS = '%s_steps'
 
 CONTROLLER = 'controller'
 """mppi_planner's status of its optimiser ('<node>/controller')."""
-PLANNER = f'mppi_planner/{CONTROLLER}'
+PLANNER = f'{PLANNER_NODE}/{CONTROLLER}'
 WORKER_STEP = 'latency_%s_ms'
 WORKER_STEPS = 'latencies_ms'
 """The worker step times (ms) since the previous status, space-separated."""
@@ -32,7 +34,7 @@ PARTICLES_IN_USE = 'particles_in_use'
 GOAL_APPLIED_AT = 'goal_applied_at'
 SCENE_AGE = 'scene_age_%s_ms'
 
-PLANNER_NODE = '/mppi_planner'
+PLANNER_REPORTER = f'/{PLANNER_NODE}'
 """mppi_planner's fault reporter (storm_ros.nodes.diagnostics): its counters below."""
 SCENE_CLOUDS = 'scene clouds'
 GOALS_ACCEPTED = 'goals accepted'

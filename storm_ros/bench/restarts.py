@@ -13,18 +13,19 @@ Prints each restart and the miss count (docs/reliability.md).
 """
 
 import random
-import subprocess
-import sys
 import time
 
 from storm_ros import topics
+from storm_ros.bench.starvation import start_hog
 from storm_ros.bench.timing import machine
 from storm_ros.cell import Cell, UDP_ONLY
 from storm_ros.cell_monitor import CellMonitor
 from storm_ros.demo import load_goals
+from storm_ros.nodes.diagnostics import INPUT_CHECK_PERIOD, INPUT_TIMEOUT
 
-RESTART_DELAY = 1.6
-"""Wall time (s) from the kill to the restart: the fault test's loss report + 1 s."""
+RESTART_DELAY = INPUT_TIMEOUT + INPUT_CHECK_PERIOD + 1.0
+"""Wall time (s) from the kill to the restart: the loss report is due, and 1 s more
+(as in test/test_cell_faults.py)."""
 NODE = 'pointcloud_filter'
 
 
@@ -56,13 +57,13 @@ def run(args) -> int:
     print(f'machine: {machine()}')
     print(f'task: {args.restarts} restarts of the {NODE} after kill -9, lockstep cell, '
           f'transport {args.transport}, {args.hogs} busy loops beside it')
-    hogs = [subprocess.Popen([sys.executable, '-c', 'while True: pass'])
-            for _ in range(args.hogs)]
+    hogs = [start_hog(core=None) for _ in range(args.hogs)]
     cell = Cell(domain, lockstep=True, env=env)
     monitor = CellMonitor(domain)
     misses = 0
     try:
         monitor.wait_until_ready(timeout=240.0, cell=cell)
+        monitor.wait_for_scene(args.timeout)  # the first capture is counted before a kill
         goals = load_goals()
         for index in range(args.restarts):
             goal = goals[index % len(goals)]

@@ -45,10 +45,15 @@ def add_arguments(parser) -> None:
                         help="turn the planner's rate governor on")
 
 
-def start_hog(nice: int) -> subprocess.Popen:
-    """Start a busy loop on core 0 at niceness ``nice`` (root may raise its priority)."""
+def start_hog(nice: int = 0, core: int | None = 0) -> subprocess.Popen:
+    """
+    Start a busy loop at niceness ``nice`` (root may raise its priority).
+
+    core: the core it is pinned to; None: any, as the scheduler likes.
+    """
     def pin():
-        os.sched_setaffinity(0, {0})
+        if core is not None:
+            os.sched_setaffinity(0, {core})
         os.nice(nice)
     return subprocess.Popen([sys.executable, '-c', 'while True: pass'], preexec_fn=pin)
 
