@@ -48,3 +48,19 @@ def one_thread():
     torch.set_num_threads(1)
     yield
     torch.set_num_threads(threads)
+
+
+class HandClock:
+    """A wall clock the test moves by hand: ``now`` (s) is what it reads."""
+
+    def __init__(self):
+        self.now = 0.0
+
+    def __call__(self) -> float:
+        return self.now
+
+
+@pytest.fixture
+def wall_clock() -> HandClock:
+    """Give a test a wall clock that stands until it moves ``now``."""
+    return HandClock()

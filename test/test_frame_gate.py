@@ -5,22 +5,11 @@ from storm_ros.mpc.scene_schedule import SceneSchedule
 from storm_ros.sim.frame_gate import FrameGate
 
 
-class FakeClock:
-    """A wall clock the test moves by hand (s)."""
-
-    def __init__(self):
-        self.now = 0.0
-
-    def __call__(self) -> float:
-        return self.now
-
-
-def test_a_frame_holds_the_physics_until_its_stamp_is_settled():
-    clock = FakeClock()
-    gate = FrameGate(timeout=2.0, clock=clock)
+def test_a_frame_holds_the_physics_until_its_stamp_is_settled(wall_clock):
+    gate = FrameGate(timeout=2.0, clock=wall_clock)
     assert gate.remaining() == 0.0, 'no frame yet: nothing holds'
     gate.published(0.067)
-    clock.now = 0.5
+    wall_clock.now = 0.5
     assert gate.remaining() == 1.5 and gate.waiting_for == 0.067
     gate.settled(0.0)
     assert gate.remaining() > 0.0, 'an older frame settled does not release it'
@@ -29,11 +18,10 @@ def test_a_frame_holds_the_physics_until_its_stamp_is_settled():
     assert (gate.held, gate.timeouts) == (1, 0)
 
 
-def test_after_a_timeout_frames_hold_again_only_once_one_is_settled():
-    clock = FakeClock()
-    gate = FrameGate(timeout=2.0, clock=clock)
+def test_after_a_timeout_frames_hold_again_only_once_one_is_settled(wall_clock):
+    gate = FrameGate(timeout=2.0, clock=wall_clock)
     gate.published(0.067)
-    clock.now = 2.1
+    wall_clock.now = 2.1
     assert gate.remaining() == 0.0 and gate.timeouts == 1
     gate.published(0.133)
     assert gate.remaining() == 0.0, 'nobody answers: the next frame does not hold'
@@ -43,8 +31,8 @@ def test_after_a_timeout_frames_hold_again_only_once_one_is_settled():
     assert gate.held == 2
 
 
-def test_a_zero_timeout_never_holds():
-    gate = FrameGate(timeout=0.0, clock=FakeClock())
+def test_a_zero_timeout_never_holds(wall_clock):
+    gate = FrameGate(timeout=0.0, clock=wall_clock)
     gate.published(0.067)
     assert gate.remaining() == 0.0 and (gate.held, gate.timeouts) == (0, 0)
 

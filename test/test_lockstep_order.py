@@ -3,16 +3,6 @@
 from storm_ros.estimation.lockstep_order import LockstepOrder
 
 
-class FakeClock:
-    """A wall clock the test moves by hand (s)."""
-
-    def __init__(self):
-        self.now = 0.0
-
-    def __call__(self) -> float:
-        return self.now
-
-
 def drain(order) -> list:
     states = []
     while (state := order.next_state()) is not None:
@@ -20,21 +10,20 @@ def drain(order) -> list:
     return states
 
 
-def test_states_after_a_published_one_wait_for_its_command():
-    clock = FakeClock()
-    order = LockstepOrder(timeout=0.5, clock=clock)
+def test_states_after_a_published_one_wait_for_its_command(wall_clock):
+    order = LockstepOrder(timeout=0.5, clock=wall_clock)
     order.arrive(0.0)
     assert drain(order) == [0.0], 'nothing published yet: nothing waits'
     order.published(0.0)
     assert order.arrive(0.001) and order.arrive(0.002), 'both must wait'
-    clock.now = 0.4
+    wall_clock.now = 0.4
     assert drain(order) == []
     order.command(0.0)
     assert drain(order) == [0.001, 0.002], 'in arrival order'
 
 
-def test_an_older_command_does_not_release_them():
-    order = LockstepOrder(timeout=0.5, clock=FakeClock())
+def test_an_older_command_does_not_release_them(wall_clock):
+    order = LockstepOrder(timeout=0.5, clock=wall_clock)
     order.command(0.0)
     order.published(0.01)
     order.arrive(0.011)
@@ -44,12 +33,11 @@ def test_an_older_command_does_not_release_them():
     assert drain(order) == [0.011]
 
 
-def test_without_a_command_they_go_through_after_the_timeout_and_no_longer_wait():
-    clock = FakeClock()
-    order = LockstepOrder(timeout=0.5, clock=clock)
+def test_without_a_command_they_go_through_after_the_timeout_and_no_longer_wait(wall_clock):
+    order = LockstepOrder(timeout=0.5, clock=wall_clock)
     order.published(0.0)
     order.arrive(0.001)
-    clock.now = 0.6
+    wall_clock.now = 0.6
     order.arrive(0.002)
     assert drain(order) == [0.001, 0.002]
     order.published(0.01)  # planner absent: later ticks do not wait
@@ -61,8 +49,8 @@ def test_without_a_command_they_go_through_after_the_timeout_and_no_longer_wait(
     assert drain(order) == []
 
 
-def test_a_zero_timeout_never_holds_a_state():
-    order = LockstepOrder(timeout=0.0, clock=FakeClock())
+def test_a_zero_timeout_never_holds_a_state(wall_clock):
+    order = LockstepOrder(timeout=0.0, clock=wall_clock)
     order.published(0.0)
     assert not order.arrive(0.001)
     assert drain(order) == [0.001]

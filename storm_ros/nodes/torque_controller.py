@@ -32,8 +32,9 @@ it also waits (at most ``lockstep_frame_timeout``, re-sending the frame) until
 holds its scene grid, or the filter needs none from it
 (storm_ros.sim.frame_gate). After a timeout the planner
 counts as absent: the cell runs at wall-clock pace (the watchdog brakes and holds) until
-the next well-formed command, then waits at every tick again. A dead planner thus
-never freezes the cell, and a restarted one picks lockstep up by itself.
+the next well-formed command, then waits at every tick again
+(storm_ros.sim.command_gate). A dead planner thus never freezes the cell, and a
+restarted one picks lockstep up by itself.
 
 Physics runs in its own thread; ROS callbacks (commands, reset, parameter
 changes, the steady diagnostics timer) hand closures to it through a queue,
@@ -78,6 +79,7 @@ from storm_ros.settings import setting
 from storm_ros.sim.camera import DepthFrame, DepthNoiseSettings
 from storm_ros.sim.cell import (
     file_settings, NODE_NAME, physics_steps, SimulatedCell, STEP_COUNTERS)
+from storm_ros.sim.command_gate import CommandGate
 from storm_ros.sim.frame_gate import FrameGate
 from storm_ros.sim.model import TRAY_BODY
 from storm_ros.sim.pacing import Periodic, RateMeter, RealtimePacer
@@ -163,6 +165,8 @@ class TorqueControllerNode(Node):
         self.create_subscription(JointTrajectory, topics.COMMAND, self._on_command, RELIABLE,
                                  raw=True)
         self._frame_gate = FrameGate(self.settings.lockstep_frame_timeout)
+        self._command_gate = CommandGate(self.settings.lockstep_timeout,
+                                         self.settings.lockstep_startup_timeout)
         self._last_cloud = None  # the last streamed PointCloud2, re-sent while held for
         if self.settings.mode == 'lockstep':
             self.create_subscription(Header, topics.FRAME_SETTLED, self._on_frame_settled,
@@ -171,11 +175,8 @@ class TorqueControllerNode(Node):
         self.create_service(Trigger, '~/reset', self._on_reset)
         self._meter = RateMeter()
         self._physics_steps = 0
-        self._lockstep_timeouts = 0
-        self._wait_started = None
         self._last_publish = -math.inf
         self._last_cloud_publish = -math.inf
-        self._planner_absent = None  # well-formed command count when lockstep gave up waiting
         self._command_latency = deque(maxlen=200)  # sim time at receipt - command stamp, s
         self._camera_ms = float('nan')
         self._pacer = RealtimePacer(self.cell.simulator.timestep)
@@ -229,6 +230,9 @@ class TorqueControllerNode(Node):
         self.settings = settings
         self._queue(self._apply_latency, settings)
         self._queue(setattr, self._frame_gate, 'timeout', settings.lockstep_frame_timeout)
+        self._queue(setattr, self._command_gate, 'timeout', settings.lockstep_timeout)
+        self._queue(setattr, self._command_gate, 'startup_timeout',
+                    settings.lockstep_startup_timeout)
 
     def _on_frame_settled(self, msg: Header) -> None:
         self._queue(self._frame_gate.settled, stamp_to_seconds(msg.stamp))
@@ -319,34 +323,29 @@ class TorqueControllerNode(Node):
                 return
 
     def _lockstep(self) -> None:
-        cell = self.cell
+        cell, gate = self.cell, self._command_gate
         self._apply_queued(0.0)
-        if self._planner_absent is not None:
-            if self._well_formed_commands() == self._planner_absent:
-                self._realtime()  # no planner: run on at wall-clock pace, the watchdog rules
-                return
-            self._planner_absent = None
+        gate.commands(self._well_formed_commands())
+        if gate.planner_absent:
+            self._realtime()  # no planner: run on at wall-clock pace, the watchdog rules
+            return
         if self._held_for_frame():
             return
         if cell.at_tick() and not cell.command_ready():
-            if self._wait_started is None or self._wait_started[0] != cell.time:
-                self._wait_started = (cell.time, time.monotonic())
-            timeout = (self.settings.lockstep_timeout if cell.counters[ACCEPTED]
-                       else self.settings.lockstep_startup_timeout)
-            remaining = self._wait_started[1] + timeout - time.monotonic()
+            started = cell.counters[ACCEPTED] > 0
+            remaining = gate.remaining(cell.time, started, self._well_formed_commands())
             if remaining > 0:
                 if time.monotonic() - self._last_publish > RESEND_PERIOD:
                     self._publish_state(resend=True)
                 self._apply_queued(min(remaining, QUEUE_POLL))
                 return
-            self._lockstep_timeouts += 1
-            self._planner_absent = self._well_formed_commands()
             self._pacer.start(cell.time)
             suffix = self._transition_logs.admit('lockstep timeout')
             if suffix is not None:
                 self.get_logger().warning(
-                    f'lockstep: no command for t = {cell.time:.3f} s within {timeout} s: '
-                    f'running at wall-clock pace until one arrives{suffix}')
+                    f'lockstep: no command for t = {cell.time:.3f} s within '
+                    f'{gate.wait_limit(started)} s: running at wall-clock pace until one '
+                    f'arrives{suffix}')
         self._advance()
 
     def _held_for_frame(self) -> bool:
@@ -396,7 +395,7 @@ class TorqueControllerNode(Node):
                 and self._cloud_pub.get_subscription_count()):
             self._last_cloud = self._publish_cloud(self._render())
             self._last_cloud_publish = time.monotonic()
-            if self.settings.mode == 'lockstep' and self._planner_absent is None:
+            if self.settings.mode == 'lockstep' and not self._command_gate.planner_absent:
                 self._frame_gate.published(cell.time)
 
     def _publish_state(self, resend: bool = False) -> None:
@@ -480,7 +479,7 @@ class TorqueControllerNode(Node):
             status_keys.WATCHDOG_STATE: controller.state, 'watchdog_cause': controller.cause,
             status_keys.WATCHDOG_BRAKES: self._brakes,
             'obstacle_contacts': contacts.obstacle, 'self_contacts': contacts.self_collision,
-            'lockstep_timeouts': self._lockstep_timeouts,
+            'lockstep_timeouts': self._command_gate.timeouts,
             'lockstep_frames_held': self._frame_gate.held,
             'lockstep_frame_timeouts': self._frame_gate.timeouts,
             'realtime_dropped_s': f'{self._pacer.dropped:.3f}',
