@@ -9,6 +9,7 @@ bag_recorder:
       - /storm/ee_pose
       - /diagnostics
       - /storm/scene_points
+      - /storm/resets
     # Bag folder; empty: bags/storm_<local date and time> under the working directory.
     output: ''
     storage: mcap

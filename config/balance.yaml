@@ -1,6 +1,6 @@
 # The ball-balancing task (STORM paper section 4.1): parameter overrides per node, on
 # top of each node's own parameter file. scripts/evaluate balance and
-# test/test_balance.py start the cell with them (storm_ros.evaluation.balance); with
+# test/test_balance.py start the cell with them (storm_ros.tooling.evaluation.balance); with
 # ros2 run, add --params-file config/balance.yaml. The planner models the tray of the
 # simulator's scene file (the evaluation sets its balance_scene_file from sim.scene_file).
 torque_controller:

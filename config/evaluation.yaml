@@ -1,7 +1,7 @@
 # The paper's reaching experiments in the simulated cell (scripts/evaluate reaching).
 # Every trial starts at the ready pose (torque_controller ~/reset), sends one goal
 # and lasts trial_duration s of sim time (an experiment may set its own); its metrics
-# are storm_ros.bag.metrics'. Each experiment's title and about text head its section
+# are storm_ros.bag.reaching_metrics'. Each experiment's title and about text head its section
 # of docs/results.md (scripts/evaluate report).
 trial_duration: 6.0
 # Topics the evaluation records (the scene cloud is left out: it would make the
@@ -26,7 +26,7 @@ goal_sets:
     file: config/overshoot_goals.yaml
     key: goals
     indices: [0, 1, 2, 3, 4, 5]
-  # As far from the ready pose as the paper's Table 2 poses (storm_ros.evaluation.table2_goals).
+  # As far from the ready pose as the paper's Table 2 poses (storm_ros.tooling.evaluation.table2_goals).
   paper_poses:
     file: config/table2_goals.yaml
     key: goals
@@ -36,7 +36,7 @@ table2:
   title: 'Table 2 analogue: long reaches from the ready pose (paper 4.2, Table 2)'
   about: >-
     Ten goals of `config/table2_goals.yaml` (`python -m
-    storm_ros.evaluation.table2_goals`): tool poses 0.70-0.84 m (straight line) and
+    storm_ros.tooling.evaluation.table2_goals`): tool poses 0.70-0.84 m (straight line) and
     66-145 deg from the ready pose's, 0.27-0.76 m high, on both sides of the robot
     beyond the crate and the post, each with a solution inside the inner 60 % of
     every joint range. The paper's row is the real Franka with its own low-level
@@ -153,7 +153,7 @@ ablations:
     rows:
       - {label: squared (Eq 1), parameters: {pose_norm: squared}}
       - {label: linear (released STORM), parameters: {pose_norm: linear}}
-  # Issue 3's stopping options (README "Choices"): coast-then-brake particles,
+  # Issue 3's stopping options (docs/decisions.md, "Choices"): coast-then-brake particles,
   # random noise signs, and the acceleration that Eq 2's stop bound assumes.
   stopping:
     title: 'Stopping options'

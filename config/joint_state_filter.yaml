@@ -1,9 +1,9 @@
 # Parameters of the joint_state_filter node; also the defaults of the ROS-free
-# filter (storm_ros.estimation.joint_state_filter.JointStateFilterSettings).
+# filter (storm_ros.estimation.predictive_ema.JointStateFilterSettings).
 joint_state_filter:
   ros__parameters:
     # EMA weights of a new measurement (1: raw), chosen on the simulator's reaching
-    # motion (test/data/joint_state_reaching.npz; python -m storm_ros.estimation.evaluation).
+    # motion (test/data/joint_state_reaching.npz; python -m storm_ros.estimation.filter_accuracy).
     # Velocity 0.1: 4.1x lower RMS error than raw, no lag; a model error (commanded
     # vs actual acceleration) decays in (1 - 0.1) / 0.1 = 9 ms, about one control
     # period (0.05 would give 5.3x but 19 ms). Position 0.2: near the RMS optimum

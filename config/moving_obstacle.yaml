@@ -1,6 +1,6 @@
 # The moving-obstacle scene (issue 19, the paper's "future work"): parameter overrides
 # per node, on top of each node's own parameter file. scripts/evaluate moving and
-# test/test_moving_cell.py start the cell with them (storm_ros.evaluation.moving); with
+# test/test_moving_cell.py start the cell with them (storm_ros.tooling.evaluation.moving); with
 # ros2 run, add --params-file config/moving_obstacle.yaml. The monitor and the
 # evaluation measure clearance against the simulator's sim.scene_file.
 torque_controller:

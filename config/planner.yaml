@@ -1,5 +1,5 @@
 # Parameters of the mppi_planner node; also the defaults of the ROS-free
-# MPPI controller (storm_ros.mpc.settings.MPPISettings).
+# MPPI controller (storm_ros.mpc.mppi_settings.MPPISettings).
 mppi_planner:
   ros__parameters:
     num_particles: 500
@@ -71,7 +71,7 @@ mppi_planner:
     tray_tilt_weight: 100.0
     ball_timeout: 0.2
     device: cpu
-    # Collision terms (storm_ros.mpc.settings.CollisionSettings).
+    # Collision terms (storm_ros.mpc.mppi_settings.CollisionSettings).
     self_collision_model: pruned
     self_collision_fallback: true
     self_collision_margin: 0.02

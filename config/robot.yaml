@@ -2,7 +2,7 @@
 # frames and inertias live in urdf/panda.urdf; the collision spheres in
 # config/spheres.yaml.
 
-# Franka control-parameters table (franka_facts.md section 2a; same values as
+# Franka control-parameters table (frankaemika/docs control_parameters.rst; same values as
 # libfranka 0.9.2 rate_limiting.h). Units rad/s^2, rad/s^3, Nm/s.
 joint_limits:
   panda_joint1: {max_acceleration: 15.0, max_jerk: 7500.0, max_effort_rate: 1000.0}
@@ -18,7 +18,7 @@ end_effector_link: panda_hand_tcp
 
 # Named joint configurations (rad), joint order panda_joint1..7.
 # ready: libfranka examples' q_goal = franka_ros start_pose
-# (0, -pi/4, 0, -3pi/4, 0, pi/2, pi/4), franka_facts.md section 5a.
+# (0, -pi/4, 0, -3pi/4, 0, pi/2, pi/4).
 named_configurations:
   ready: [0.0, -0.7853981633974483, 0.0, -2.356194490192345, 0.0, 1.5707963267948966,
           0.7853981633974483]

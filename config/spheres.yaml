@@ -1,10 +1,10 @@
 # Collision-sphere model of the Panda: the one sphere file of storm_ros.
 #
-# Source: STORM's content/configs/robot/franka_real_robot.yml (franka_facts.md
-# section 4b; the same spheres ship in cuRobo v0.7.8 spheres/franka_real_robot.yml).
+# Source: STORM's content/configs/robot/franka_real_robot.yml (NVlabs/storm; the
+# same spheres ship in cuRobo v0.7.8 spheres/franka_real_robot.yml).
 # Chosen because it is the set STORM ran on the real Panda, and of the published
 # sets it covers the link meshes best: every arm link to within 2 cm (union over
-# links), the fingers fully, and the base to within 4 cm (section 4 coverage table).
+# links), the fingers fully, and the base to within 4 cm (against franka_ros's collision meshes).
 #
 # Each sphere is [x, y, z, radius] in the URDF frame of its link (m).
 # Used by: self-collision (analytic distance, jointNERF labels), scene collision
@@ -83,7 +83,7 @@ spheres:
 # Link pairs whose spheres overlap by construction (neighbours through a joint,
 # or too close on the chain to ever reach each other): excluded from the
 # self-collision distance. cuRobo's self_collision_ignore list for these sphere
-# sets (franka_facts.md section 5b), symmetric.
+# sets (cuRobo v0.7.8 franka.yml), symmetric.
 self_collision_ignore:
   panda_link0: [panda_link1, panda_link2]
   panda_link1: [panda_link2, panda_link3, panda_link4]
@@ -100,7 +100,7 @@ self_collision_ignore:
 # mask_margin (default 0.03 m) plus, for the links below, this extra (m). A
 # link's body (its URDF collision geometry, which MuJoCo renders too) reaches
 # out of its own spheres by up to: link0 0.089 (the base block's corners; the
-# real base mesh 0.04, franka_facts.md section 4), link3 0.063, link4 0.060,
+# real base mesh of franka_ros 0.04), link3 0.063, link4 0.060,
 # link5 0.063 (capsule ends and the forearm cylinder rim), every other link
 # <= 0.026. Extra = that gap - 0.03, rounded up to 5 mm, so every surface point
 # of the body is masked in any configuration

@@ -21,16 +21,30 @@ SCALAR_TYPES = (bool, int, float, str)
 
 
 def setting(description: str, low: float | None = None, high: float | None = None,
-            choices: tuple | None = None, read_only: bool = False) -> dataclasses.Field:
+            choices: tuple | None = None, read_only: bool = False,
+            group: str | None = None) -> dataclasses.Field:
     """
     Declare a settings field (no default: values come from the parameter file).
 
     low/high bound numbers (and every element of numeric lists), inclusive;
-    choices restricts strings; read_only settings cannot change after start-up.
+    choices restricts strings; read_only settings cannot change after start-up;
+    group names the fields a core object builds one part from (``settings_group``).
     """
     return dataclasses.field(metadata={
         'description': description, 'low': low, 'high': high, 'choices': choices,
-        'read_only': read_only})
+        'read_only': read_only, 'group': group})
+
+
+def settings_group(instance, group: str) -> dict:
+    """Return {name: value} of the fields of a settings instance declared in ``group``."""
+    return {field.name: getattr(instance, field.name) for field in dataclasses.fields(instance)
+            if field.metadata.get('group') == group}
+
+
+def changed_read_only(old, new) -> list[str]:
+    """Return the names of the read-only fields whose values differ between two instances."""
+    return [field.name for field in dataclasses.fields(old) if field.metadata['read_only']
+            and getattr(old, field.name) != getattr(new, field.name)]
 
 
 def field_type(cls, field: dataclasses.Field):

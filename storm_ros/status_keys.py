@@ -7,7 +7,7 @@ read them. A status is found by the end of its name
 (storm_ros.nodes.diagnostics.median_and_p95).
 """
 
-from storm_ros.mpc.settings import PLANNER_NODE
+from storm_ros.mpc.mppi_settings import PLANNER_NODE
 
 SIMULATOR = 'simulator'
 """torque_controller's status of the simulated cell ('<node>: simulator')."""
@@ -19,9 +19,9 @@ WATCHDOG_BRAKES = 'watchdog_brakes'
 COMMAND_LATENCY = 'command_latency_%s_ms'
 START_ERROR = 'start_error_%s_mm'
 COMMANDS = 'commands_%s'
-"""Commands received, by outcome (storm_ros.control.controller: ACCEPTED, STALE, REJECTED)."""
+"""Commands received, by outcome (storm_ros.control.torque_law: ACCEPTED, STALE, REJECTED)."""
 STEPS = '%s_steps'
-"""Physics steps, by counter (storm_ros.sim.cell.STEP_COUNTERS)."""
+"""Physics steps, by counter (storm_ros.sim.simulated_cell.STEP_COUNTERS)."""
 
 CONTROLLER = 'controller'
 """mppi_planner's status of its optimiser ('<node>/controller')."""

@@ -34,3 +34,5 @@ BALL_GROUND_TRUTH = '/ball/ground_truth'
 """geometry_msgs/PointStamped: the true ball centre, tray frame (balance scenes)."""
 RESET_SERVICE = '/torque_controller/reset'
 """std_srvs/Trigger: put the simulated arm back at its initial configuration."""
+RESETS = '/storm/resets'
+"""std_msgs/Header: stamped with the sim time of each reset, latched (torque_controller)."""

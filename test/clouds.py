@@ -2,7 +2,7 @@
 
 import mujoco
 import numpy as np
-from storm_ros.camera import load_camera_settings
+from storm_ros.camera_settings import load_camera_settings
 from storm_ros.perception.robot_body import RobotBody
 
 BOX_TOP = (0.5, 0.3, 0.3)

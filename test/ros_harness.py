@@ -1,5 +1,5 @@
 """
-Talk to real storm_ros nodes (storm_ros.cell.NodeProcess) over DDS from a test.
+Talk to real storm_ros nodes (storm_ros.tooling.cell_launcher.NodeProcess) over DDS from a test.
 
 Every harness uses its own ROS_DOMAIN_ID so concurrent runs never hear each
 other, and ends every process it started.
@@ -12,8 +12,8 @@ import time
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
-from storm_ros.cell import Cell
-from storm_ros.cell_monitor import CellMonitor
+from storm_ros.tooling.cell_launcher import Cell
+from storm_ros.tooling.cell_monitor import CellMonitor
 
 _domains = itertools.count()
 

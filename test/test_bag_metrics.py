@@ -5,13 +5,12 @@ import math
 import numpy as np
 import pytest
 from storm_ros import topics
-from storm_ros.bag.metrics import MetricSettings, ReachingMetrics
+from storm_ros.bag.reaching_metrics import MetricSettings, overshoot, ReachingMetrics
 from storm_ros.bag.reader import read_cell_bag
 from storm_ros.bag.recorder import BagRecorder
 from storm_ros.collision.clearance import Clearance
-from storm_ros.mpc.harness import overshoot
-from storm_ros.mpc.settings import MPPISettings
-from storm_ros.sim.scene import Scene
+from storm_ros.mpc.mppi_settings import MPPISettings
+from storm_ros.world.scene import Scene
 
 SPEED = 0.5
 """rad/s of joint 1 for the first MOVE seconds; all other joints rest."""

@@ -17,8 +17,8 @@ from storm_ros import topics
 from storm_ros.bag.reader import read_cell_bag
 from storm_ros.bag.recorder import BagRecorder
 from storm_ros.bag.repair import repair
-from storm_ros.cell import NodeProcess
 from storm_ros.nodes.qos import LATCHED
+from storm_ros.tooling.cell_launcher import NodeProcess
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 import yaml
 

@@ -12,17 +12,17 @@ from storm_ros import topics
 from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.control.reference import JointCommand
 from storm_ros.estimation.ball_tracker import BallTracker
-from storm_ros.evaluation.balance import balance_parameters, run_episodes
 from storm_ros.mpc.costs.ball import BallCost, GRAVITY
 from storm_ros.mpc.costs.stack import TERM_NAMES
+from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.mpc.planner import Planner
-from storm_ros.mpc.settings import CollisionSettings, MPPISettings
 from storm_ros.nodes.messages import seconds_to_stamp
 from storm_ros.nodes.qos import SENSOR
 from storm_ros.settings import updated
-from storm_ros.sim.cell import file_settings, SimulatedCell
-from storm_ros.sim.scene import Scene
+from storm_ros.sim.simulated_cell import file_settings, SimulatedCell
 from storm_ros.sim.simulator import SimulatorSettings
+from storm_ros.tooling.evaluation.balance import balance_parameters, run_episodes
+from storm_ros.world.scene import Scene
 import torch
 
 SCENE_FILE = balance_parameters()['torque_controller']['sim.scene_file']

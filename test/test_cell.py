@@ -6,8 +6,8 @@ from conftest import load_test_data
 import numpy as np
 import pytest
 from ros_harness import lockstep_cell
-from storm_ros.demo import load_goals
-from storm_ros.mpc.settings import MPPISettings
+from storm_ros.mpc.mppi_settings import MPPISettings
+from storm_ros.tooling.demo import load_goals
 
 PERIOD = MPPISettings.defaults().control_period
 DETOUR = load_test_data('cell_detour.yaml')

@@ -5,7 +5,7 @@ The others keep running and name the inputs they lost in /diagnostics; the arm
 brakes within its limits where its commands stop; after the restart the cell
 reaches its goal without a contact or a limit violation. The tests share one
 cell (module fixture) and leave it whole: a killed node is always restarted.
-The cell runs on UDP only (storm_ros.cell.UDP_ONLY): with Fast DDS's shared
+The cell runs on UDP only (storm_ros.tooling.cell_launcher.UDP_ONLY): with Fast DDS's shared
 memory a restarted node is sometimes never heard from again.
 """
 
@@ -14,9 +14,9 @@ import time
 import pytest
 from ros_harness import lockstep_cell
 from storm_ros import topics
-from storm_ros.cell import Cell, UDP_ONLY
-from storm_ros.demo import load_goals
 from storm_ros.nodes.diagnostics import INPUT_CHECK_PERIOD, INPUT_TIMEOUT
+from storm_ros.tooling.cell_launcher import Cell, UDP_ONLY
+from storm_ros.tooling.demo import load_goals
 
 FILTERED = topics.FILTERED_JOINT_STATES
 LOST_INPUTS = {

@@ -10,7 +10,7 @@ from ros_harness import fresh_domain_id
 
 LAUNCHER = """
 import sys, time
-from storm_ros.cell import Cell
+from storm_ros.tooling.cell_launcher import Cell
 cell = Cell(int(sys.argv[1]), lockstep=True, nodes=('joint_state_filter',))
 try:
     print(cell.processes['joint_state_filter'].process.pid, flush=True)

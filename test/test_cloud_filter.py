@@ -5,12 +5,12 @@ import dataclasses
 from clouds import plane, synthetic_frame
 import numpy as np
 import pytest
-from storm_ros.camera import load_camera_settings
+from storm_ros.camera_settings import load_camera_settings
 from storm_ros.perception.cloud_filter import CloudFilter, PointCloudFilterSettings
-from storm_ros.perception.evaluation import (
+from storm_ros.perception.mask_accuracy import (
     configurations_near_obstacles, mask_metrics, SimulatedDepth)
 from storm_ros.perception.robot_body import RobotBody
-from storm_ros.perception.scene import ScenePerception
+from storm_ros.perception.scene_perception import ScenePerception
 from storm_ros.settings import updated
 
 

@@ -4,8 +4,9 @@ import dataclasses
 
 import numpy as np
 import pytest
-from storm_ros.collision.scene_grid import DistanceGrid, SceneCollisionCost
+from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.mpc.costs.collision_steps import CollisionSteps, lever_arms
+from storm_ros.mpc.costs.scene_collision import SceneCollisionCost
 from storm_ros.mpc.rollout import integrate
 from storm_ros.mpc.schedule import time_steps
 import torch

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from storm_ros.control.reference import followed
 from storm_ros.mpc.delay import DelayEstimator, MAX_AUTO_DELAY, parse_delay
+from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.mpc.planner import Planner
-from storm_ros.mpc.settings import CollisionSettings, MPPISettings
 
 
 def test_delay_settings():

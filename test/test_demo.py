@@ -1,6 +1,6 @@
 """The demo's report helpers (the closed-loop demo itself runs in test_cell's cell tests)."""
 
-from storm_ros.demo import stale_command_hint
+from storm_ros.tooling.demo import stale_command_hint
 
 
 def test_a_realtime_run_with_mostly_stale_commands_says_why():

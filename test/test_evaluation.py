@@ -6,13 +6,13 @@ import dataclasses
 import numpy as np
 from ros_harness import fresh_domain_id
 from storm_ros.data import load_yaml
-from storm_ros.evaluation import reaching, report
-from storm_ros.mpc.settings import CollisionSettings, MPPISettings
+from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.nodes.mppi_planner import PlannerNodeSettings
 from storm_ros.nodes.torque_controller import TorqueControllerSettings
 from storm_ros.settings import updated
-from storm_ros.sim.cell import file_settings
+from storm_ros.sim.simulated_cell import file_settings
 from storm_ros.sim.simulator import SimulatorSettings
+from storm_ros.tooling.evaluation import reaching, report
 
 PLOTS = ('ee_error.png', 'joint_positions.png', 'joint_velocities.png', 'planner_latency.png')
 

@@ -11,11 +11,11 @@ from rclpy.serialization import serialize_message
 from ros_harness import fresh_domain_id, TestPeer as Peer
 from sensor_msgs.msg import JointState, PointCloud2, PointField
 from storm_ros import topics
-from storm_ros.camera import load_camera_settings
-from storm_ros.cell import NodeProcess
-from storm_ros.estimation.joint_state_filter import JointStateFilterSettings
+from storm_ros.camera_settings import load_camera_settings
+from storm_ros.estimation.predictive_ema import JointStateFilterSettings
 from storm_ros.nodes.messages import cloud_to_xyz, make_joint_state, xyz_to_cloud
 from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
+from storm_ros.tooling.cell_launcher import NodeProcess
 import torch
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 

@@ -5,8 +5,8 @@ import dataclasses
 from conftest import DATA
 import numpy as np
 import pytest
-from storm_ros.estimation.evaluation import filter_metrics, lag_steps, minimum_jerk
-from storm_ros.estimation.joint_state_filter import (
+from storm_ros.estimation.filter_accuracy import filter_metrics, lag_steps, minimum_jerk
+from storm_ros.estimation.predictive_ema import (
     JointStateFilterSettings, PredictiveEmaFilter, StampError)
 
 FIXTURE = DATA / 'joint_state_reaching.npz'
@@ -20,7 +20,7 @@ def settings() -> JointStateFilterSettings:
 
 @pytest.fixture(scope='module')
 def recording() -> dict:
-    """Load the simulator's reaching motion (python -m storm_ros.estimation.evaluation)."""
+    """Load the simulator's reaching motion (python -m storm_ros.estimation.filter_accuracy)."""
     with np.load(FIXTURE) as data:
         return dict(data)
 

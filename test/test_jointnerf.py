@@ -5,15 +5,15 @@ import json
 
 import numpy as np
 import pytest
+from storm_ros.collision.accuracy import (
+    accuracy, CLEAR, HELD_OUT_SEED, HELD_OUT_SIZE, MAX_FALSE_POSITIVE, MAX_MEAN_ABS_ERROR,
+    MIN_RECALL, PENETRATING)
 from storm_ros.collision.analytic import AnalyticSelfCollision
 from storm_ros.collision.dataset import make_dataset, Mixture
 from storm_ros.collision.factory import make_self_collision
 from storm_ros.collision.jointnerf import (
     DEFAULT_WEIGHTS, JointNERF, LearnedSelfCollision, load_jointnerf, save_jointnerf,
     WeightsError)
-from storm_ros.collision.metrics import (
-    accuracy, CLEAR, HELD_OUT_SEED, HELD_OUT_SIZE, MAX_FALSE_POSITIVE, MAX_MEAN_ABS_ERROR,
-    MIN_RECALL, PENETRATING)
 from storm_ros.collision.train import predict, train, TrainConfig
 from storm_ros.data import data_path
 import torch

@@ -11,10 +11,10 @@ import dataclasses
 
 import numpy as np
 import pytest
-from storm_ros.demo import load_goals
+from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.mpc.planner import Planner
-from storm_ros.mpc.settings import CollisionSettings, MPPISettings
-from storm_ros.sim.cell import SimulatedCell
+from storm_ros.sim.simulated_cell import SimulatedCell
+from storm_ros.tooling.demo import load_goals
 
 GOAL = load_goals()[0]
 """Between the obstacles, 0.35 m from the ready pose (the collision costs are off here and

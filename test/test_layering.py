@@ -1,15 +1,20 @@
-"""The ROS-free core imports neither rclpy nor ROS messages, the nodes or the tooling."""
+"""
+The layers of the package, checked on its source.
+
+The ROS-free core imports neither rclpy nor ROS messages, the nodes or the
+tooling; no module name is used twice.
+"""
 
 import ast
 from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parents[1] / 'storm_ros'
 CORE_PACKAGES = ('bag', 'collision', 'control', 'estimation', 'mpc', 'perception', 'robot',
-                 'sim')
-CORE_MODULES = ('camera', 'data', 'gc_freeze', 'runtime', 'settings', 'status_keys', 'topics')
+                 'sim', 'world')
+CORE_MODULES = ('camera_settings', 'data', 'gc_freeze', 'runtime', 'settings', 'status_keys',
+                'topics')
 """The core: unit-tested without ROS; what the nodes and the tooling build on."""
-TOOLING = ('storm_ros.bench', 'storm_ros.cell', 'storm_ros.cell_monitor', 'storm_ros.demo',
-           'storm_ros.evaluation', 'storm_ros.parameter_docs')
+TOOLING = ('storm_ros.tooling',)
 ROS = ('rclpy', 'rosidl_runtime_py', 'builtin_interfaces', 'diagnostic_msgs', 'geometry_msgs',
        'rcl_interfaces', 'rosgraph_msgs', 'sensor_msgs', 'std_msgs', 'std_srvs',
        'trajectory_msgs', 'visualization_msgs', 'storm_ros.nodes')
@@ -55,3 +60,19 @@ def test_the_core_imports_no_ros_and_no_tooling():
              for path in core_files() for module in imported(path)
              if within(module, ROS) or within(module, TOOLING)}
     assert not wrong, sorted(wrong)
+
+
+def test_no_two_modules_share_a_name():
+    """
+    A module's name says which one it is, in a traceback or a grep.
+
+    Exempt: package files, and benchmarks named after their ``scripts/bench``
+    subcommand (which says what they measure).
+    """
+    exempt = ('__init__', '__main__')
+    owners = {}
+    for path in sorted(PACKAGE.rglob('*.py')):
+        parts = path.relative_to(PACKAGE).parts
+        if path.stem not in exempt and parts[:2] != ('tooling', 'bench'):
+            owners.setdefault(path.stem, []).append('/'.join(parts))
+    assert not {name: paths for name, paths in owners.items() if len(paths) > 1}

@@ -10,8 +10,8 @@ from storm_ros.control.reference import JointCommand
 from storm_ros.nodes.cdr import (
     decode_trajectory, encode_pose_stamped, JointStateDecoder, JointStateEncoder, sec_nanosec)
 from storm_ros.nodes.messages import (
-    command_to_cdr, joint_state_arrays, make_joint_state, reset_reply, reset_reply_time,
-    seconds_to_stamp, stamp_to_seconds, trajectory_to_command)
+    command_to_cdr, joint_state_arrays, make_joint_state, seconds_to_stamp, stamp_to_seconds,
+    trajectory_to_command)
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 
@@ -184,9 +184,3 @@ def test_bad_trajectories_are_refused_with_the_reason(spoil, reason):
     spoil(msg)
     with pytest.raises(ValueError, match=reason):
         trajectory_to_command(serialize_message(msg), ['a', 'b', 'c'])
-
-
-def test_reset_reply_names_the_sim_time_and_its_parser_reads_it():
-    assert reset_reply_time(reset_reply('ready', 12.3456)) == 12.346
-    with pytest.raises(ValueError, match='no reset time'):
-        reset_reply_time('reset not done within 10 s')

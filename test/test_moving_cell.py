@@ -2,7 +2,7 @@
 
 import numpy as np
 from ros_harness import fresh_domain_id
-from storm_ros.evaluation.moving import CrossingCell, experiment, moving_scene
+from storm_ros.tooling.evaluation.moving import CrossingCell, experiment, moving_scene
 
 REPEATED_GOAL_STAMP = 1.0  # s of sim time
 REPEATED_FROM, REPEATED_UNTIL = 0.5, 2.5  # s of sim time: the monitor may join after 0

@@ -5,13 +5,13 @@ import dataclasses
 from clouds import assert_frame_is_a_full_cast
 import numpy as np
 import pytest
-from storm_ros.camera import load_camera_settings
+from storm_ros.camera_settings import load_camera_settings
 from storm_ros.collision.clearance import Clearance
-from storm_ros.evaluation.moving import CrossingTrial, scene_at_speed, summary
-from storm_ros.sim.camera import DepthCamera, DepthNoiseSettings
-from storm_ros.sim.cell import file_settings
-from storm_ros.sim.scene import Scene
+from storm_ros.sim.depth_camera import DepthCamera, DepthNoiseSettings
+from storm_ros.sim.simulated_cell import file_settings
 from storm_ros.sim.simulator import Simulator, SimulatorSettings
+from storm_ros.tooling.evaluation.moving import CrossingTrial, scene_at_speed, summary
+from storm_ros.world.scene import Scene
 
 READY_TCP = [0.307, 0.0, 0.487]
 """The tool point of the ready pose (m, panda_link0)."""

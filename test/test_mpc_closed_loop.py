@@ -4,10 +4,11 @@ import dataclasses
 
 import numpy as np
 import pytest
+from storm_ros.bag.reaching_metrics import goal_errors, overshoot
 from storm_ros.data import load_yaml
-from storm_ros.mpc.controller import MPPIController
-from storm_ros.mpc.harness import goal_errors, KinematicHarness, overshoot
-from storm_ros.mpc.settings import MPPISettings
+from storm_ros.mpc.harness import KinematicHarness
+from storm_ros.mpc.mppi_controller import MPPIController
+from storm_ros.mpc.mppi_settings import MPPISettings
 from storm_ros.robot.transforms import quat_xyzw_to_matrix
 
 GOALS = load_yaml('config/reaching_goals.yaml')['goals']

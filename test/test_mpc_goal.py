@@ -1,4 +1,4 @@
-"""Goal validation of the planner (DESIGN.md section 7)."""
+"""Goal validation of the planner: a bad goal is refused and the previous one stays."""
 
 import math
 

@@ -4,11 +4,11 @@ import dataclasses
 
 import numpy as np
 import pytest
-from storm_ros.mpc.controller import MPPIController
+from storm_ros.mpc.mppi_controller import MPPIController
+from storm_ros.mpc.mppi_settings import MPPISettings
 from storm_ros.mpc.rollout import integrate
 from storm_ros.mpc.sampling import comb_filtered, halton_bspline, NoiseSampler
 from storm_ros.mpc.schedule import shift_in_time, start_times, time_steps
-from storm_ros.mpc.settings import MPPISettings
 from storm_ros.settings import settings_from_mapping, updated
 import torch
 
@@ -40,27 +40,34 @@ def test_comb_filter_formula():
     np.testing.assert_allclose(noise, expected / expected.std())
 
 
+def noise_sampler(dtype=torch.float64, **changes) -> NoiseSampler:
+    """Return a sampler of the planner's defaults for 7 joints, with ``changes`` to them."""
+    settings = dataclasses.replace(MPPISettings.defaults(), knot_scale=4,
+                                   comb_coefficients=[0.3, 0.4, 0.3], seed=0, **changes)
+    return NoiseSampler(settings, 7, 'cpu', dtype)
+
+
 def test_mixed_sampler_takes_the_ratio():
-    sampler = NoiseSampler('mixed', 7, 4, (0.3, 0.4, 0.3), 0.6, True, False, 0, 'cpu',
-                           torch.float64)
+    sampler = noise_sampler(sampler='mixed', bspline_fraction=0.6, fixed_samples=True,
+                            flip_signs=False)
     noise = sampler.sample(100, 30).numpy()
     splines, combs = noise[:60], noise[60:]
     assert mean_abs_jerk(splines) < 0.2 * mean_abs_jerk(combs)
 
 
 def test_fixed_samples_are_reused_and_fresh_samples_change():
-    fixed = NoiseSampler('halton_bspline', 7, 4, (0.3, 0.4, 0.3), 1.0, True, False, 0, 'cpu',
-                         torch.float32)
+    fixed = noise_sampler(torch.float32, sampler='halton_bspline', fixed_samples=True,
+                          flip_signs=False)
     assert fixed.sample(50, 30) is fixed.sample(50, 30)
-    fresh = NoiseSampler('random_comb', 7, 4, (0.3, 0.4, 0.3), 0.0, False, False, 0, 'cpu',
-                         torch.float32)
+    fresh = noise_sampler(torch.float32, sampler='random_comb', fixed_samples=False,
+                          flip_signs=False)
     assert not torch.allclose(fresh.sample(50, 30), fresh.sample(50, 30))
 
 
 def test_flipped_signs_keep_the_fixed_samples_per_joint():
     def sampler(flip_signs):
-        return NoiseSampler('mixed', 7, 4, (0.3, 0.4, 0.3), 0.6, True, flip_signs, 0, 'cpu',
-                            torch.float64)
+        return noise_sampler(sampler='mixed', bspline_fraction=0.6, fixed_samples=True,
+                             flip_signs=flip_signs)
     fixed = sampler(False).sample(200, 30)
     flipping = sampler(True)
     first, second = flipping.sample(200, 30), flipping.sample(200, 30)
@@ -141,3 +148,19 @@ def test_braking_sequences_follow_the_mean_then_stop(robot):
         # Once at rest, a joint stays at rest.
         stopped = qd.abs() < 1e-9
         assert torch.equal(stopped, stopped.cummax(dim=0).values)
+
+
+def test_new_settings_rebuild_only_the_groups_they_change(robot):
+    settings = MPPISettings.defaults()
+    controller = MPPIController(robot, settings, dtype=torch.float64)
+    sampler, dt = controller.sampler, controller.dt
+    controller.update_settings(dataclasses.replace(settings, temperature=0.5))
+    assert controller.sampler is sampler and controller.dt is dt, 'no group changed'
+    controller.update_settings(dataclasses.replace(settings, seed=settings.seed + 1))
+    assert controller.sampler is not sampler, 'a sampling field rebuilds the sampler'
+    controller.update_settings(dataclasses.replace(settings, seed=settings.seed + 1,
+                                                   max_dt=2 * settings.max_dt))
+    assert controller.dt[-1].item() == pytest.approx(2 * settings.max_dt), 'a schedule field'
+    with pytest.raises(ValueError, match='read-only: max_particles, device'):
+        controller.update_settings(dataclasses.replace(
+            settings, max_particles=settings.max_particles + 1, device='cuda'))

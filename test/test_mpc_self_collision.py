@@ -7,10 +7,10 @@ import pytest
 from storm_ros.collision.analytic import AnalyticSelfCollision
 from storm_ros.collision.factory import make_self_collision
 from storm_ros.data import load_yaml
-from storm_ros.mpc.controller import MPPIController
 from storm_ros.mpc.costs.self_collision import SelfCollisionTerm
 from storm_ros.mpc.harness import KinematicHarness
-from storm_ros.mpc.settings import CollisionSettings, MPPISettings
+from storm_ros.mpc.mppi_controller import MPPIController
+from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 import torch
 
 TARGETS = load_yaml('config/self_collision_targets.yaml')['targets']

@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from storm_ros.parameter_docs import NODES, parameter_table, render
+from storm_ros.tooling.parameter_docs import NODES, parameter_table, render
 
 README = Path(__file__).resolve().parents[1] / 'README.md'
 
@@ -19,4 +19,5 @@ def test_readme_tables_are_up_to_date():
     for node in NODES:
         assert f'<!-- parameters:{node} -->' in text, f'README lacks the {node} table'
     assert render(text) == text, (
-        'README parameter tables are stale: python -m storm_ros.parameter_docs --write README.md')
+        'README parameter tables are stale: '
+        'python -m storm_ros.tooling.parameter_docs --write README.md')

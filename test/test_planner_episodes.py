@@ -11,10 +11,10 @@ import dataclasses
 
 import numpy as np
 from storm_ros.data import load_yaml
-from storm_ros.demo import load_goals
+from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.mpc.planner import Planner
-from storm_ros.mpc.settings import CollisionSettings, MPPISettings
-from storm_ros.sim.cell import SimulatedCell
+from storm_ros.sim.simulated_cell import SimulatedCell
+from storm_ros.tooling.demo import load_goals
 
 FAR_GOAL = load_yaml('config/table2_goals.yaml')['goals'][0]
 """Episode A: 0.84 m and 105 deg from the ready pose, so the reset is a jump."""

@@ -9,11 +9,11 @@ from ros_harness import fresh_domain_id, TestPeer as Peer
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from storm_ros import topics
-from storm_ros.cell import NodeProcess
-from storm_ros.demo import load_goals
 from storm_ros.nodes.messages import (
     arrays_to_pose, make_joint_state, seconds_to_stamp, stamp_to_seconds)
 from storm_ros.nodes.qos import RELIABLE, SENSOR
+from storm_ros.tooling.cell_launcher import NodeProcess
+from storm_ros.tooling.demo import load_goals
 from trajectory_msgs.msg import JointTrajectory
 
 

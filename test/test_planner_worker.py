@@ -4,8 +4,8 @@ import dataclasses
 
 import numpy as np
 import pytest
-from storm_ros.mpc.controller import BEST_ROLLOUTS, Plan
-from storm_ros.mpc.settings import CollisionSettings, MPPISettings
+from storm_ros.mpc.mppi_controller import BEST_ROLLOUTS, Plan
+from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.mpc.worker import (
     PlannerWorker, read_plan_fields, shared_layout, SharedArrays, write_plan)
 import torch

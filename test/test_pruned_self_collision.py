@@ -2,11 +2,11 @@
 
 import numpy as np
 import pytest
+from storm_ros.collision.accuracy import (
+    accuracy, HELD_OUT_SEED, HELD_OUT_SIZE, MIN_RECALL)
 from storm_ros.collision.analytic import AnalyticSelfCollision
 from storm_ros.collision.dataset import make_dataset
 from storm_ros.collision.factory import make_self_collision
-from storm_ros.collision.metrics import (
-    accuracy, HELD_OUT_SEED, HELD_OUT_SIZE, MIN_RECALL)
 from storm_ros.collision.pruned import (
     load_pairs, PairsError, PRUNE_BAND, PrunedSelfCollision, save_pairs, select_pairs)
 from storm_ros.collision.train import TrainConfig

@@ -59,7 +59,8 @@ def test_mask_radius_adds_margin_and_link_extra(robot, body):
     radius = body.mask_radius(MARGIN)
     links = np.array(robot.spheres.link)
     extra = robot.spheres.mask_extra_margin
-    assert extra.get(robot.base_link, 0.0) > 0.0, 'franka_facts section 4: the base needs more'
+    assert extra.get(robot.base_link, 0.0) > 0.0, (
+        'the base block reaches out of its spheres: it needs more')
     for link in set(links):
         np.testing.assert_allclose(radius[links == link] - robot.spheres.radius[links == link],
                                    MARGIN + extra.get(link, 0.0))

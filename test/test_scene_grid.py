@@ -2,8 +2,9 @@
 
 import numpy as np
 import pytest
-from storm_ros.collision.scene_grid import DistanceGrid, FAR, SceneCollisionCost
+from storm_ros.collision.scene_grid import DistanceGrid, FAR
 from storm_ros.mpc.costs.collision_steps import CheckedRollout
+from storm_ros.mpc.costs.scene_collision import SceneCollisionCost
 from storm_ros.mpc.rollout import integrate
 from storm_ros.mpc.schedule import time_steps
 import torch

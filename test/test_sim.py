@@ -6,13 +6,13 @@ from clouds import assert_frame_is_a_full_cast
 import mujoco
 import numpy as np
 import pytest
-from storm_ros.camera import load_camera_settings
-from storm_ros.sim.camera import DepthCamera, DepthNoiseSettings
-from storm_ros.sim.cell import file_settings
-from storm_ros.sim.model import PHYSICS_TIMESTEP, SELF_CONTACT_EXCLUDES
+from storm_ros.camera_settings import load_camera_settings
+from storm_ros.sim.depth_camera import DepthCamera, DepthNoiseSettings
+from storm_ros.sim.mujoco_model import PHYSICS_TIMESTEP, SELF_CONTACT_EXCLUDES
 from storm_ros.sim.pacing import Periodic, RealtimePacer
-from storm_ros.sim.scene import Scene
+from storm_ros.sim.simulated_cell import file_settings
 from storm_ros.sim.simulator import parse_configuration, Simulator, SimulatorSettings
+from storm_ros.world.scene import Scene
 
 
 @pytest.fixture(scope='module')

@@ -14,12 +14,12 @@ from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import Header
 from std_srvs.srv import Trigger
 from storm_ros import topics
-from storm_ros.camera import load_camera_settings
-from storm_ros.cell import NodeProcess
+from storm_ros.camera_settings import load_camera_settings
 from storm_ros.nodes.diagnostics import LogThrottle
 from storm_ros.nodes.messages import cloud_to_xyz, seconds_to_stamp, stamp_to_seconds
 from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
 from storm_ros.settings import parameter_file_values
+from storm_ros.tooling.cell_launcher import NodeProcess
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 NODE = 'torque_controller'
@@ -57,6 +57,7 @@ class LockstepPlanner(Peer):
         self.clock = None
         self.diagnostics = None
         self.cloud = None
+        self.resets: list[float] = []  # stamps (s) heard on /storm/resets
         node = self.node
         self.publisher = node.create_publisher(JointTrajectory, topics.COMMAND, RELIABLE)
         node.create_subscription(JointState, topics.JOINT_STATES, self._on_state, SENSOR)
@@ -64,6 +65,9 @@ class LockstepPlanner(Peer):
         node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diagnostics,
                                  RELIABLE)
         node.create_subscription(PointCloud2, topics.CAMERA_POINTS, self._on_cloud, SENSOR)
+        node.create_subscription(Header, topics.RESETS,
+                                 lambda msg: self.resets.append(stamp_to_seconds(msg.stamp)),
+                                 LATCHED)
         self.parameters = AsyncParameterClient(node, 'torque_controller')
         self.reset_client = node.create_client(Trigger, topics.RESET_SERVICE)
 
@@ -370,6 +374,8 @@ def test_reset_service_puts_the_arm_back(cell, robot):
     planner.wait_for(lambda: planner.time > before, 5.0, 'the state after the reset')
     reset_time = planner.time
     assert reset_time == pytest.approx(before + PERIOD, abs=1e-9), 'on to the next tick'
+    planner.wait_for(lambda: planner.resets, 5.0, f'a stamp on {topics.RESETS}')
+    assert planner.resets == [pytest.approx(reset_time, abs=1e-9)], 'the reset time as data'
     planner.set_parameter('lockstep_timeout', 0.2)
     planner.hold_here()
     planner.run_until(reset_time + 0.1)

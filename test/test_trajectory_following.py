@@ -4,10 +4,10 @@ import dataclasses
 
 import numpy as np
 import pytest
-from storm_ros.control.controller import (
-    ACCEPTED, BRAKING, ControllerSettings, HOLDING, REJECTED, STALE, TorqueController, TRACKING)
 from storm_ros.control.reference import followed, integrate_followed, JointCommand
-from storm_ros.sim.cell import file_settings, SimulatedCell
+from storm_ros.control.torque_law import (
+    ACCEPTED, BRAKING, ControllerSettings, HOLDING, REJECTED, STALE, TorqueController, TRACKING)
+from storm_ros.sim.simulated_cell import file_settings, SimulatedCell
 
 SETTINGS = file_settings(ControllerSettings, 'controller.')
 

@@ -11,11 +11,11 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 import numpy as np
-from storm_ros.bag.metrics import ReachingMetrics
+from storm_ros.bag.reaching_metrics import ReachingMetrics
 from storm_ros.bag.reader import CellRecord
 from storm_ros.mpc.costs.joint_limits import soft_bounds
+from storm_ros.mpc.mppi_settings import MPPISettings
 from storm_ros.mpc.schedule import time_steps, time_to_end
-from storm_ros.mpc.settings import MPPISettings
 from storm_ros.robot.model import RobotModel
 from storm_ros.robot.transforms import quaternion_error_percent
 

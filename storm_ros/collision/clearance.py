@@ -9,7 +9,7 @@ table by construction).
 import numpy as np
 from storm_ros.collision.analytic import AnalyticSelfCollision
 from storm_ros.robot.model import RobotModel
-from storm_ros.sim.scene import Scene
+from storm_ros.world.scene import Scene
 import torch
 
 BASE_LINK = 'panda_link0'

@@ -207,7 +207,7 @@ class PrunedSelfCollision(SelfCollisionModel):
 def main(argv=None) -> None:
     """Select the pairs from the jointNERF training mixture, check them, write the file."""
     from storm_ros.collision.dataset import make_dataset
-    from storm_ros.collision.metrics import accuracy, HELD_OUT_SEED
+    from storm_ros.collision.accuracy import accuracy, HELD_OUT_SEED
     from storm_ros.collision.train import TrainConfig
 
     parser = argparse.ArgumentParser(prog='scripts/prune_self_collision', description=__doc__,

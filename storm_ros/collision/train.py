@@ -28,10 +28,10 @@ import subprocess
 import time
 
 import numpy as np
+from storm_ros.collision.accuracy import accuracy, HELD_OUT_SEED, HELD_OUT_SIZE
 from storm_ros.collision.analytic import AnalyticSelfCollision
 from storm_ros.collision.dataset import label, make_dataset, Mixture
 from storm_ros.collision.jointnerf import DEFAULT_WEIGHTS, HIDDEN, JointNERF, save_jointnerf
-from storm_ros.collision.metrics import accuracy, HELD_OUT_SEED, HELD_OUT_SIZE
 from storm_ros.robot.model import RobotModel
 from storm_ros.runtime import configure_torch
 import torch

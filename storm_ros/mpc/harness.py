@@ -9,8 +9,7 @@ controller would (q += qd dt + qdd dt^2 / 2, qd += qdd dt).
 from dataclasses import dataclass, field
 
 import numpy as np
-from storm_ros.mpc.controller import MPPIController, RobotState
-from storm_ros.robot.transforms import quaternion_error_percent
+from storm_ros.mpc.mppi_controller import MPPIController, RobotState
 
 
 @dataclass
@@ -66,23 +65,3 @@ class KinematicHarness:
             if stop_when is not None and stop_when(position, quaternion, self.state):
                 break
         return trace
-
-
-def goal_errors(position, quaternion, goal_position, goal_quaternion):
-    """Return (position error m, quaternion error %) of EE poses against a goal."""
-    distance = np.linalg.norm(np.asarray(position) - goal_position, axis=-1)
-    return distance, quaternion_error_percent(quaternion, goal_quaternion)
-
-
-def overshoot(distance) -> float:
-    """
-    Return the largest distance regained after the closest approach so far.
-
-    distance (T,): distance to the goal over time (any unit; the result has
-    it). Past the goal this is the classic overshoot. It also counts a curved
-    approach that recedes for a while on its way; a projection on the
-    start-goal line would instead count a curve that crosses the goal plane
-    off to the side, though it never came closer and went back.
-    """
-    distance = np.asarray(distance, float)
-    return float((distance - np.minimum.accumulate(distance)).max())

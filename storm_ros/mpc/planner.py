@@ -25,14 +25,15 @@ from collections import deque
 
 import numpy as np
 from storm_ros.collision.factory import make_self_collision
-from storm_ros.collision.scene_grid import DistanceGrid, SceneCollisionCost
+from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.control.reference import followed, integrate_followed
-from storm_ros.mpc.controller import MPPIController, Plan, RobotState
 from storm_ros.mpc.costs.ball import BallCost
+from storm_ros.mpc.costs.scene_collision import SceneCollisionCost
 from storm_ros.mpc.costs.self_collision import SelfCollisionTerm
-from storm_ros.mpc.settings import CollisionSettings, MPPISettings
+from storm_ros.mpc.mppi_controller import MPPIController, Plan, RobotState
+from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.robot.model import RobotModel
-from storm_ros.sim.scene import Scene
+from storm_ros.world.scene import Scene
 
 SENT_PLANS = 128
 """Plans kept for the prediction: more than a 1 s delay at 100 Hz."""

@@ -71,18 +71,21 @@ class NoiseSampler:
     directions at no sampling cost, the same smoothness and distribution.
     """
 
-    def __init__(self, kind: str, dof: int, knot_scale: int, comb_coefficients,
-                 bspline_fraction: float, fixed: bool, flip_signs: bool, seed: int, device,
-                 dtype):
-        self.kind = kind
+    def __init__(self, settings, dof: int, device, dtype):
+        """
+        Take the sampler's fields of ``settings`` (an MPPISettings: its SAMPLING group).
+
+        sampler is the kind, fixed_samples the reuse; noise for ``dof`` joints.
+        """
+        self.kind = settings.sampler
         self.dof = dof
-        self.knot_scale = knot_scale
-        self.comb_coefficients = tuple(comb_coefficients)
-        self.bspline_fraction = bspline_fraction
-        self.fixed = fixed
-        self.flip_signs = flip_signs
-        self.seed = seed
-        self._signs = torch.Generator().manual_seed(seed)
+        self.knot_scale = settings.knot_scale
+        self.comb_coefficients = tuple(settings.comb_coefficients)
+        self.bspline_fraction = settings.bspline_fraction
+        self.fixed = settings.fixed_samples
+        self.flip_signs = settings.flip_signs
+        self.seed = settings.seed
+        self._signs = torch.Generator().manual_seed(self.seed)
         self.device, self.dtype = device, dtype
         self._cache: dict[tuple[int, int], torch.Tensor] = {}
         self._draws = 0

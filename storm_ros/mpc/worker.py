@@ -17,7 +17,7 @@ import traceback
 
 import numpy as np
 from storm_ros.gc_freeze import freeze_start_up_objects
-from storm_ros.mpc.controller import Plan
+from storm_ros.mpc.mppi_controller import Plan
 
 
 @dataclass

@@ -22,9 +22,9 @@ Silence on either input is reported in /diagnostics.
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from storm_ros import status_keys, topics
-from storm_ros.estimation.joint_state_filter import (
-    JointStateFilterSettings, PredictiveEmaFilter, StampError)
 from storm_ros.estimation.lockstep_order import LockstepOrder
+from storm_ros.estimation.predictive_ema import (
+    JointStateFilterSettings, PredictiveEmaFilter, StampError)
 from storm_ros.nodes.cdr import JointStateDecoder, JointStateEncoder
 from storm_ros.nodes.clock_reset import on_clock_reset
 from storm_ros.nodes.diagnostics import FaultReporter

@@ -5,7 +5,6 @@ Every ``*_to_*`` reader raises ValueError with a one-line reason for bad input,
 so a node can log it once and keep its last good state.
 """
 
-import re
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Pose
@@ -25,19 +24,6 @@ def stamp_to_seconds(stamp: Time) -> float:
 def seconds_to_stamp(seconds: float) -> Time:
     sec, nanosec = sec_nanosec(seconds)
     return Time(sec=sec, nanosec=nanosec)
-
-
-def reset_reply(configuration: str, seconds: float) -> str:
-    """Return the torque_controller's ~/reset reply: the configuration and the sim time (s)."""
-    return f'reset to {configuration} at {seconds:.3f} s'
-
-
-def reset_reply_time(message: str) -> float:
-    """Return the sim time (s) a ~/reset reply names; ValueError if it names none."""
-    match = re.search(r' at (\d+\.\d+) s$', message)
-    if match is None:
-        raise ValueError(f'no reset time in {message!r}')
-    return float(match.group(1))
 
 
 def trajectory_to_command(data: bytes, names: list[str]) -> JointCommand:

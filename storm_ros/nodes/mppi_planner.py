@@ -56,9 +56,9 @@ from storm_ros.mpc.delay import DelayEstimator, parse_delay
 from storm_ros.mpc.goal import (
     CLOCK_MISMATCH, GOAL_FOREIGN_STAMP, GOAL_WAITS, GoalSchedule, validate_goal)
 from storm_ros.mpc.governor import ParticleGovernor
-from storm_ros.mpc.scene_schedule import SceneSchedule
-from storm_ros.mpc.settings import (
+from storm_ros.mpc.mppi_settings import (
     CollisionSettings, MPPISettings, PLANNER_FILE, PLANNER_NODE)
+from storm_ros.mpc.scene_schedule import SceneSchedule
 from storm_ros.mpc.stale_state import StaleStateWatch
 from storm_ros.mpc.tick_schedule import OFF_TICK_WAIT, PLAN, RESEND, TickSchedule
 from storm_ros.mpc.worker import PlannerWorker

@@ -30,7 +30,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import Header
 from storm_ros import topics
-from storm_ros.camera import load_camera_settings
+from storm_ros.camera_settings import load_camera_settings
 from storm_ros.nodes.cdr import JointStateDecoder
 from storm_ros.nodes.clock_reset import on_clock_reset
 from storm_ros.nodes.diagnostics import FaultReporter
@@ -40,7 +40,7 @@ from storm_ros.nodes.messages import (
 from storm_ros.nodes.parameters import SettingsParameters
 from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
 from storm_ros.perception.cloud_filter import PointCloudFilterSettings
-from storm_ros.perception.scene import FrameResult, ScenePerception
+from storm_ros.perception.scene_perception import FrameResult, ScenePerception
 from storm_ros.robot.model import RobotModel
 
 

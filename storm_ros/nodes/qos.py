@@ -1,4 +1,4 @@
-"""QoS profiles of the storm_ros topics (DESIGN.md section 4)."""
+"""The three QoS profiles of the storm_ros topics: sensor streams, reliable, latched."""
 
 from rclpy.qos import (
     DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)

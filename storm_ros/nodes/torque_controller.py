@@ -3,7 +3,7 @@
 
 Subscribes /storm/command (trajectory_msgs/JointTrajectory, joints matched by
 name, point i due at the header stamp + its time_from_start; the torque law
-follows it by time, storm_ros.control.controller). Publishes every physics
+follows it by time, storm_ros.control.torque_law). Publishes every physics
 step /joint_states (measured q, qd with noise, effort = applied torque), at
 every control tick /clock, the depth camera on /camera/depth/points (organised
 PointCloud2 in the camera optical frame, NaN where no return; not rendered
@@ -11,8 +11,8 @@ while nobody subscribes), and /diagnostics (the simulator's status, and the
 node's own, which names /storm/command once it falls silent). Service
 ~/reset (std_srvs/Trigger) puts the arm back at ``sim.initial_configuration``
 and restarts the script of the scene's moving obstacles and the periods of the
-camera and ball streams; its reply ends with
-the reset's sim time (storm_ros.nodes.messages.reset_reply).
+camera and ball streams; before it replies, it publishes the reset's sim time
+as the stamp of a latched std_msgs/Header on /storm/resets (base frame).
 With a ball in the scene (balancing task) it also publishes, at ``ball_rate``
 of sim time, /ball/position (geometry_msgs/PointStamped in the base frame, with
 ``sim.ball_position_noise``: the paper's blob tracker) and /ball/ground_truth
@@ -63,28 +63,28 @@ from sensor_msgs.msg import JointState, PointCloud2
 from std_msgs.msg import Header
 from std_srvs.srv import Trigger
 from storm_ros import status_keys, topics
-from storm_ros.camera import CameraSettings, load_camera_settings
-from storm_ros.control.controller import (
+from storm_ros.camera_settings import CameraSettings, load_camera_settings
+from storm_ros.control.torque_law import (
     ACCEPTED, BRAKING, ControllerSettings, HOLDING, STALE, TRACKING)
 from storm_ros.nodes.cdr import JointStateEncoder
 from storm_ros.nodes.diagnostics import (
     FaultReporter, INPUT_TIMEOUT, LogThrottle, median_and_p95)
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import (
-    reset_reply, seconds_to_stamp, stamp_to_seconds, trajectory_to_command, xyz_to_cloud)
+    seconds_to_stamp, stamp_to_seconds, trajectory_to_command, xyz_to_cloud)
 from storm_ros.nodes.parameters import SettingsParameters
 from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
 from storm_ros.robot.model import RobotModel
 from storm_ros.settings import setting
-from storm_ros.sim.camera import DepthFrame, DepthNoiseSettings
-from storm_ros.sim.cell import (
-    file_settings, NODE_NAME, physics_steps, SimulatedCell, STEP_COUNTERS)
 from storm_ros.sim.command_gate import CommandGate
+from storm_ros.sim.depth_camera import DepthFrame, DepthNoiseSettings
 from storm_ros.sim.frame_gate import FrameGate
-from storm_ros.sim.model import TRAY_BODY
+from storm_ros.sim.mujoco_model import TRAY_BODY
 from storm_ros.sim.pacing import Periodic, RateMeter, RealtimePacer
-from storm_ros.sim.scene import Scene
+from storm_ros.sim.simulated_cell import (
+    file_settings, NODE_NAME, physics_steps, SimulatedCell, STEP_COUNTERS)
 from storm_ros.sim.simulator import parse_configuration, SimulatorSettings
+from storm_ros.world.scene import Scene
 from trajectory_msgs.msg import JointTrajectory
 
 QUEUE_POLL = 0.1
@@ -172,6 +172,7 @@ class TorqueControllerNode(Node):
             self.create_subscription(Header, topics.FRAME_SETTLED, self._on_frame_settled,
                                      RELIABLE)
         self._inputs = FaultReporter(self)
+        self._resets_pub = self.create_publisher(Header, topics.RESETS, LATCHED)
         self.create_service(Trigger, '~/reset', self._on_reset)
         self._meter = RateMeter()
         self._physics_steps = 0
@@ -277,12 +278,14 @@ class TorqueControllerNode(Node):
                 self._ball_due.restart(self.cell.time)
             self._publish_state()
             self._publish_latched_cloud()
+            reset = Header(stamp=seconds_to_stamp(self.cell.time), frame_id=self.robot.base_link)
+            self._resets_pub.publish(reset)
             done.set()
 
         self._actions.put(reset)
         response.success = done.wait(10.0)
         configuration = self._sim_params.current.initial_configuration
-        response.message = (reset_reply(configuration, self.cell.time)
+        response.message = (f'reset to {configuration} at {self.cell.time:.3f} s'
                             if response.success else 'reset not done within 10 s')
         return response
 

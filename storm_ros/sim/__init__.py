@@ -1,1 +1,1 @@
-"""MuJoCo simulation of the Panda cell: scene, model, simulator, depth camera (no ROS)."""
+"""MuJoCo simulation of the Panda cell: model, simulator, depth camera, lockstep gates (no ROS)."""

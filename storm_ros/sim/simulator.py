@@ -29,9 +29,9 @@ import mujoco
 import numpy as np
 from storm_ros.robot.model import RobotModel
 from storm_ros.settings import setting
-from storm_ros.sim.model import (
+from storm_ros.sim.mujoco_model import (
     BALL_BODY, build_model, MOVING_GEOM_GROUP, PHYSICS_TIMESTEP, TASK_GEOM_GROUP, TRAY_BODY)
-from storm_ros.sim.scene import Scene
+from storm_ros.world.scene import Scene
 
 
 @dataclass(frozen=True)

@@ -1,6 +1,7 @@
-# Published Panda reference values (shared/franka_facts.md), used by test_kinematics.py.
+# Published Panda reference values, used by test_kinematics.py: the modified DH table and
+# the control-parameters table of frankaemika/docs, the FCI echo_robot_state example.
 
-# Section 1e: frame origins (m) and orientations (quaternion w x y z, 4 decimals)
+# Frame origins (m) and orientations (quaternion w x y z, 4 decimals) from the DH table
 # in panda_link0.
 frames_at_zero:
   q: [0, 0, 0, 0, 0, 0, 0]
@@ -29,12 +30,12 @@ frames_at_ready:
     panda_hand: [0.3069, 0, 0.5903, 0, 1, 0, 0]
     panda_hand_tcp: [0.3069, 0, 0.4869, 0, 1, 0, 0]
 
-# Section 1e: the FCI echo_robot_state example, nominal FK of hand_tcp (m).
+# The FCI echo_robot_state example, nominal FK of hand_tcp (m).
 fci_example:
   q: [0.0167305, -0.762614, -0.0207622, -2.34352, -0.0305686, 1.53975, 0.753872]
   hand_tcp: [0.305468, -0.008141, 0.483199]
 
-# Section 2a: Franka control-parameters table.
+# Franka control-parameters table.
 joint_limits:
   lower: [-2.8973, -1.7628, -2.8973, -3.0718, -2.8973, -0.0175, -2.8973]
   upper: [2.8973, 1.7628, 2.8973, -0.0698, 2.8973, 3.7525, 2.8973]

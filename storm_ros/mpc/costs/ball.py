@@ -19,7 +19,7 @@ The tray's own acceleration is left out, as in the paper. Cost terms (K, H):
 """
 
 import numpy as np
-from storm_ros.sim.scene import Tray
+from storm_ros.world.scene import Tray
 import torch
 
 GRAVITY = 9.81

@@ -71,12 +71,17 @@ class PoseCost:
                                      device=self.device) @ position_error.square()
         return c_position, c_rotation
 
-    def __call__(self, ee_pose12: torch.Tensor, position_weight: float,
-                 orientation_weight: float, orientation_axis_weights,
-                 position_axis_weights, norm: str) -> torch.Tensor:
-        """Return the pose cost (B,) of end-effector poses (B, 12)."""
-        c_position, c_rotation = self.errors(ee_pose12, orientation_axis_weights,
-                                             position_axis_weights, norm == 'axis_angle')
-        if norm in ('linear', 'axis_angle'):
+    def __call__(self, ee_pose12: torch.Tensor, settings) -> torch.Tensor:
+        """
+        Return the pose cost (B,) of end-effector poses (B, 12).
+
+        settings: an MPPISettings, read for alpha_p (pose_position_weight,
+        pose_orientation_weight), alpha2 (position_axis_weights), alpha1
+        (orientation_axis_weights) and the norm (pose_norm).
+        """
+        s = settings
+        c_position, c_rotation = self.errors(ee_pose12, s.orientation_axis_weights,
+                                             s.position_axis_weights, s.pose_norm == 'axis_angle')
+        if s.pose_norm in ('linear', 'axis_angle'):
             c_position, c_rotation = c_position.sqrt(), c_rotation.sqrt()
-        return position_weight * c_position + orientation_weight * c_rotation
+        return s.pose_position_weight * c_position + s.pose_orientation_weight * c_rotation

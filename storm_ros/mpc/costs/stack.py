@@ -20,8 +20,8 @@ from storm_ros.mpc.costs.manipulability import manipulability_cost
 from storm_ros.mpc.costs.pose import PoseCost
 from storm_ros.mpc.costs.stop import stop_cost
 from storm_ros.mpc.costs.velocity import velocity_cost
+from storm_ros.mpc.mppi_settings import MPPISettings
 from storm_ros.mpc.rollout import Rollout
-from storm_ros.mpc.settings import MPPISettings
 from storm_ros.robot.model import RobotKinematics
 import torch
 
@@ -75,9 +75,7 @@ class CostStack:
         s = settings
         kin = rollout.kinematics
         terms = {
-            'pose': lambda: self.pose(kin.ee_pose12, s.pose_position_weight,
-                                      s.pose_orientation_weight, s.orientation_axis_weights,
-                                      s.position_axis_weights, s.pose_norm).view(k, h),
+            'pose': lambda: self.pose(kin.ee_pose12, s).view(k, h),
         }
         if s.stop_weight > 0:
             terms['stop'] = lambda: s.stop_weight * stop_cost(

@@ -1,0 +1,125 @@
+"""
+Scene-collision term (paper Eq 6): robot spheres against the scene's distance grid.
+
+A robot sphere (centre c, radius r) collides when grid(c) < r + margin
+(storm_ros.collision.scene_grid.DistanceGrid). The paper's cost is binary (1 if
+any sphere of the configuration collides); the continuous variant sums the
+penetrations r + margin - grid(c) > 0 (m), which gives the sampler a slope to
+follow.
+
+Queries read the nearest voxel (error <= resolution * sqrt(3) / 2, include it
+in the margin) or interpolate trilinearly (continuous, about 4x the cost;
+``scripts/bench scene`` measures both).
+"""
+
+import numpy as np
+from storm_ros.collision.scene_grid import DistanceGrid, FAR, nearest_voxel_distance
+from storm_ros.runtime import CompiledKernel, WARM_UP_BATCHES
+import torch
+
+
+class SceneCollisionCost:
+    """
+    The scene-collision cost term of the MPPI cost stack.
+
+    ``__call__(checked)`` reads the sphere centres (B, S, 3) of the checked
+    steps of a rollout and their swept margins and returns (K, C). Spheres of
+    ``ignored_links`` (the fixed base, which stands on the table) are not
+    checked.
+    """
+
+    def __init__(self, kinematics, margin: float, mode: str = 'binary',
+                 interpolation: str = 'nearest', ignored_links=('panda_link0',),
+                 compile_kernel: bool = False, logger=None):
+        ignored = [link in ignored_links for link in kinematics.model.spheres.link]
+        self.device, self.dtype = kinematics.device, kinematics.dtype
+        # An ignored sphere gets radius -FAR: it never penetrates, and no gather
+        # of the checked spheres is needed per query.
+        self._radius = torch.where(torch.as_tensor(ignored, device=self.device),
+                                   -FAR, kinematics.sphere_radius)
+        self.margin = margin
+        self.mode = mode
+        self.interpolation = interpolation
+        self.grid = None
+        self._nearest_kernel = CompiledKernel(nearest_voxel_distance, compile_kernel, logger)
+
+    def warm_up(self) -> None:
+        """Compile the nearest lookup now (two batch sizes), if compiling."""
+        if not self._nearest_kernel.compiled:
+            return
+        # Inputs like set_grid's: three distinct columns (compiled code guards on aliasing)
+        # and a grid size unlike the batches (equal sizes would be assumed equal ever after).
+        origin, last, stride = (torch.zeros(1, 3, 1, dtype=self.dtype, device=self.device)
+                                for _ in range(3))
+        distances = torch.full((216,), FAR, dtype=self.dtype, device=self.device)
+        with torch.inference_mode():  # as the MPPI step runs: another grad mode would recompile
+            for batch in WARM_UP_BATCHES:  # centres laid out as the kinematics gives them
+                rows = torch.zeros(len(self._radius), 3, batch, dtype=self.dtype,
+                                   device=self.device)
+                self._nearest_kernel(rows, origin, 0.1, last, stride, distances)
+
+    def set_grid(self, grid: DistanceGrid) -> None:
+        """Use a new distance grid (e.g. after a new scene cloud)."""
+        self.grid = grid
+        # One layer of FAR around the grid: clamping an index into the padded
+        # grid then reads FAR for every query outside, with no separate test.
+        padded = np.pad(grid.distances, 1, constant_values=FAR)
+        nx, ny, nz = padded.shape
+        self._distances = torch.as_tensor(padded.ravel(), device=self.device, dtype=self.dtype)
+        self._last_index = torch.as_tensor([nx - 1, ny - 1, nz - 1], device=self.device,
+                                           dtype=self.dtype)
+        self._strides = (ny * nz, nz, 1)
+        self._origin = torch.as_tensor(grid.lower - 1.5 * grid.resolution, device=self.device,
+                                       dtype=self.dtype)
+        # The same per axis as (1, 3, 1) columns, for centres held component-major (S, 3, B).
+        self._origin_column = self._origin.view(1, 3, 1)
+        self._last_column = self._last_index.view(1, 3, 1)
+        self._stride_column = torch.as_tensor(self._strides, device=self.device,
+                                              dtype=self.dtype).view(1, 3, 1)
+
+    def distance(self, centers: torch.Tensor) -> torch.Tensor:
+        """Look up the grid at sphere centres (B, S, 3) m; return distances (B, S) m."""
+        if self.grid is None:
+            return torch.full(centers.shape[:-1], FAR, dtype=self.dtype, device=self.device)
+        if self.interpolation == 'nearest':
+            return self._nearest(centers)
+        zero = torch.zeros_like(self._last_index)
+        cell = (centers - self._origin) / self.grid.resolution  # padded voxel-centre units
+        base = cell.floor().clamp_(zero, self._last_index - 1)
+        frac = (cell - base).clamp_(0.0, 1.0)
+        flat = self._flat(base)
+        total = 0.0
+        for corner in range(8):
+            offset = [(corner >> 2) & 1, (corner >> 1) & 1, corner & 1]
+            weight = 1.0
+            for axis, bit in enumerate(offset):
+                weight = weight * (frac[..., axis] if bit else 1.0 - frac[..., axis])
+            step = sum(bit * stride for bit, stride in zip(offset, self._strides))
+            total = total + weight * self._distances[flat + step]
+        return total
+
+    def _nearest(self, centers: torch.Tensor) -> torch.Tensor:
+        """Read the nearest voxel at centres (B, S, 3); return (B, S) m."""
+        rows = centers.permute(1, 2, 0)
+        return self._nearest_kernel(rows, self._origin_column, self.grid.resolution,
+                                    self._last_column, self._stride_column,
+                                    self._distances).t()
+
+    def _flat(self, index: torch.Tensor) -> torch.Tensor:
+        """Flat indices (...) of integral padded-grid indices (..., 3) held as floats."""
+        flat = index[..., 0] * self._strides[0] + index[..., 1] * self._strides[1]
+        return (flat + index[..., 2]).long()
+
+    def penetration(self, centers: torch.Tensor) -> torch.Tensor:
+        """Return r + margin - distance (B, S) per sphere, m (> 0: collision; ignored < 0)."""
+        return self._radius + self.margin - self.distance(centers)
+
+    def __call__(self, checked) -> torch.Tensor:
+        """Return the cost (K, C) of the checked steps of a rollout (a CheckedRollout)."""
+        k, h = checked.shape
+        depth = self.penetration(checked.kinematics.sphere_centers) + checked.sphere_inflation
+        if self.mode == 'binary':  # a max, not any() of a comparison: 8x faster here
+            cost = (depth.amax(-1) > 0).to(self.dtype)
+        else:
+            cost = torch.relu(depth).sum(-1)
+        return cost.view(k, h)

@@ -1,0 +1,1 @@
+"""ROS-side tooling: the cell launcher and monitor, demo, evaluations, benchmarks."""

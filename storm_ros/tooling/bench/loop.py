@@ -1,0 +1,89 @@
+"""
+The whole cell in realtime mode: achieved planner rate and command latency.
+
+Starts the four nodes (torque_controller realtime), keeps the arm moving
+between two goals, and for each particle count (set live with a parameter
+client, as ``ros2 param set`` would) measures over a window of sim time: the
+rate of commands the controller receives, the latency from the state stamp to
+the command's arrival at the controller (median / p95), and the worker's
+compute time; and the CPU share of every process over the window (the
+planner's worker process apart from the rest, the plumbing). Prints the
+largest particle count that sustains the control rate.
+"""
+
+import os
+import random
+import time
+
+import numpy as np
+from storm_ros import status_keys
+from storm_ros.mpc.mppi_settings import MPPISettings
+from storm_ros.tooling.bench.cpu import CpuWindow
+from storm_ros.tooling.bench.timing import machine
+from storm_ros.tooling.cell_launcher import Cell
+from storm_ros.tooling.cell_monitor import CellMonitor
+from storm_ros.tooling.demo import load_goals
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument('--particles', type=int, nargs='+', default=[100, 200, 300, 500])
+    parser.add_argument('--window', type=float, default=4.0, help='s of sim time per count')
+    parser.add_argument('--worker-threads', type=int, default=None,
+                        help='torch threads of the planner worker (default: config/planner.yaml)')
+
+
+def run(args) -> None:
+    domain = random.randint(1, 200)
+    planner = {'num_particles': args.particles[0]}
+    if args.worker_threads is not None:
+        planner['worker_threads'] = args.worker_threads
+    cell = Cell(domain, lockstep=False, parameters={'mppi_planner': planner})
+    monitor = CellMonitor(domain)
+    period = MPPISettings.defaults().control_period
+    goals = load_goals()
+    print(f'machine: {machine()}')
+    print(f'task: the four cell nodes, realtime, full cost stack, horizon '
+          f'{MPPISettings.defaults().horizon}; target {1 / period:.0f} Hz')
+    sustained = None
+    try:
+        monitor.wait_until_ready(timeout=240.0, cell=cell)
+        cpu = CpuWindow({**{name: p.process.pid for name, p in cell.processes.items()},
+                         'benchmark monitor': os.getpid()}, with_children=['mppi_planner'])
+        for index, count in enumerate(args.particles):
+            result = monitor.set_parameters('mppi_planner', {'num_particles': count})[0]
+            assert result.successful, f'num_particles {count} refused: {result.reason}'
+            goal = goals[index % len(goals)]
+            monitor.send_goal(goal['position'], goal['orientation'])
+            start = monitor.sim_time() + 1.0
+            monitor.wait_for(lambda: monitor.sim_time() >= start, 60.0, 'the window start')
+            cpu.start()
+            monitor.wait_for(lambda: monitor.sim_time() >= start + args.window,
+                             60.0 + 10 * args.window, 'the measuring window')
+            shares = cpu.shares()
+            stamps = np.array([t for t, _ in monitor.commands()
+                               if start <= t <= start + args.window])
+            rate = (len(stamps) - 1) / (stamps[-1] - stamps[0]) if len(stamps) > 1 else 0.0
+            time.sleep(1.5)  # diagnostics are published once per second
+            controller = monitor.status_values(status_keys.SIMULATOR)
+            planner = monitor.status_values(status_keys.PLANNER)
+            latency, step, start_error = (
+                [values.get(key % stat, 'n/a') for stat in ('median', 'p95')]
+                for values, key in ((controller, status_keys.COMMAND_LATENCY),
+                                    (planner, status_keys.WORKER_STEP),
+                                    (controller, status_keys.START_ERROR)))
+            print(f'particles {count:5d}  commands {rate:6.1f} Hz  latency state->controller '
+                  f'median {latency[0]} ms p95 {latency[1]} ms  worker step median {step[0]} '
+                  f'ms p95 {step[1]} ms  real-time factor '
+                  f'{controller.get(status_keys.REAL_TIME_FACTOR, "n/a")}  start delay '
+                  f'{planner.get(status_keys.START_DELAY, "n/a")} ms, start error median '
+                  f'{start_error[0]} mm p95 {start_error[1]} mm', flush=True)
+            plumbing = sum(v for k, v in shares.items() if k != 'mppi_planner child')
+            print('    CPU % of one core: ' + ', '.join(
+                f'{name} {100 * share:.0f}' for name, share in shares.items())
+                + f'; all but the worker {100 * plumbing:.0f}', flush=True)
+            if rate >= 0.98 / period:
+                sustained = count
+        print(f'largest particle count sustaining {1 / period:.0f} Hz: {sustained}')
+    finally:
+        monitor.close()
+        cell.stop()

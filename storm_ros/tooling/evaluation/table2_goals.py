@@ -1,0 +1,104 @@
+"""
+Goals as hard as the paper's Table 2 poses: long reaches with large orientation changes.
+
+``python -m storm_ros.tooling.evaluation.table2_goals`` regenerates
+config/table2_goals.yaml. It samples configurations inside the inner
+``range_fraction`` of every joint range and keeps those whose tool pose lies
+at least ``min_distance`` m (straight line) and ``min_rotation_deg`` from the
+ready pose's (at most ``max_rotation_deg``), with the tool in front of the
+robot (x at least ``min_front`` m) between ``min_height`` and ``max_height``
+m and at most ``max_reach`` m from the shoulder (SHOULDER_LINK's origin; the
+Panda's reach is 0.855 m), more than 3 cm from self-collision and 5 cm from
+the default scene's obstacles (sphere model). Of those, in random order, it
+keeps goals at least ``min_spacing`` m from the goals kept before, so that the
+set spans the workspace in front of the robot: both sides, high and low. The
+paper reports an end-effector path of 1.09 m (median over its poses) and a
+joint path of 3.4 rad.
+"""
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+from storm_ros.collision.clearance import Clearance
+from storm_ros.robot.model import RobotModel
+from storm_ros.robot.transforms import matrix_to_quat_xyzw
+from storm_ros.world.scene import Scene
+import torch
+import yaml
+
+DEFAULT_OUTPUT = Path('config/table2_goals.yaml')
+SELF_CLEARANCE = 0.03  # m
+SCENE_CLEARANCE = 0.05  # m
+SHOULDER_LINK = 'panda_link2'
+
+
+def rotation_angle_deg(rotation: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """Return the angle (N,) deg of R_ref^T R for rotations (N, 3, 3) and (3, 3)."""
+    relative = np.einsum('ji,njk->nik', reference, rotation)
+    cos_angle = (np.trace(relative, axis1=1, axis2=2) - 1.0) / 2.0
+    return np.degrees(np.arccos(np.clip(cos_angle, -1.0, 1.0)))
+
+
+def find_goals(robot: RobotModel, scene: Scene, count: int = 10, seed: int = 0,
+               candidates: int = 400_000, range_fraction: float = 0.6,
+               min_distance: float = 0.7, min_rotation_deg: float = 60.0,
+               max_rotation_deg: float = 150.0, min_front: float = 0.2,
+               min_height: float = 0.2, max_height: float = 0.8,
+               max_reach: float = 0.85, min_spacing: float = 0.2) -> list[dict]:
+    """Return ``count`` goals (see the module docstring) as dicts for the YAML file."""
+    rng = np.random.default_rng(seed)
+    centre = (robot.limits.lower + robot.limits.upper) / 2.0
+    half = range_fraction * (robot.limits.upper - robot.limits.lower) / 2.0
+    q = rng.uniform(centre - half, centre + half, (candidates, robot.dof))
+    clearance = Clearance(robot, scene)
+    result = clearance.kinematics(torch.as_tensor(q), jacobian=False)
+    position = result.ee_position.numpy()
+    rotation = result.ee_rotation.numpy()
+    ready_q = torch.as_tensor(robot.ready[None])
+    ready = clearance.kinematics(ready_q, jacobian=False)
+    shoulder = clearance.kinematics.link_poses(ready_q, [SHOULDER_LINK])[1][0, 0].numpy()
+    distance = np.linalg.norm(position - ready.ee_position.numpy(), axis=1)
+    angle = rotation_angle_deg(rotation, ready.ee_rotation.numpy()[0])
+    keep = np.flatnonzero((distance >= min_distance) & (angle >= min_rotation_deg)
+                          & (angle <= max_rotation_deg) & (position[:, 0] >= min_front)
+                          & (position[:, 2] >= min_height) & (position[:, 2] <= max_height)
+                          & (np.linalg.norm(position - shoulder, axis=1) <= max_reach))
+    keep = keep[clearance.self_penetration(q[keep]) < -SELF_CLEARANCE]
+    keep = keep[clearance.obstacles(q[keep]) > SCENE_CLEARANCE]
+    chosen: list[int] = []
+    for index in rng.permutation(keep):
+        if all(np.linalg.norm(position[index] - position[i]) >= min_spacing for i in chosen):
+            chosen.append(int(index))
+        if len(chosen) == count:
+            break
+    else:
+        raise RuntimeError(f'found only {len(chosen)} of {count} goals; relax the bounds')
+    return [{'position': [round(float(x), 4) for x in position[i]],
+             'orientation': [round(float(x), 5) for x in matrix_to_quat_xyzw(rotation[i])],
+             'configuration': [round(float(x), 4) for x in q[i]],
+             'distance_from_ready_m': round(float(distance[i]), 3),
+             'rotation_from_ready_deg': round(float(angle[i]), 1)}
+            for i in sorted(chosen, key=lambda i: (position[i, 1], position[i, 2]))]
+
+
+def main(argv=None) -> None:
+    """Write the goal file (see the module docstring)."""
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument('--seed', type=int, default=0)
+    parser.add_argument('--count', type=int, default=10)
+    parser.add_argument('--output', type=Path, default=DEFAULT_OUTPUT)
+    args = parser.parse_args(argv)
+    goals = find_goals(RobotModel.load(), Scene.load(), count=args.count, seed=args.seed)
+    header = ('# Generated by python -m storm_ros.tooling.evaluation.table2_goals'
+              f' --seed {args.seed} --count {args.count}\n'
+              '# Tool goals (panda_link0, position m, quaternion x y z w) as far from the ready\n'
+              "# pose as the paper's Table 2 poses; configuration: one solution (rad).\n")
+    text = yaml.safe_dump({'goals': goals}, sort_keys=False, default_flow_style=None)
+    args.output.write_text(header + text)
+    print(args.output.read_text())
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,1 @@
+"""The world description of the cell: table, obstacles, tray, ball (no ROS)."""
