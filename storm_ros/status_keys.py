@@ -4,7 +4,8 @@ The /diagnostics names that readers depend on: status names and value keys.
 The nodes write them; the bag reader, cell_monitor, demo, evaluation and bench
 read them. A status is found by the end of its name
 (``CellMonitor.status_values``). A key with %s takes 'median' or 'p95'
-(storm_ros.nodes.diagnostics.median_and_p95).
+(storm_ros.nodes.diagnostics.median_and_p95 writes them, ``reported_median_and_p95``
+reads them).
 """
 
 from storm_ros.mpc.mppi_settings import PLANNER_NODE
@@ -40,3 +41,8 @@ SCENE_CLOUDS = 'scene clouds'
 GOALS_ACCEPTED = 'goals accepted'
 PUBLISHED = 'published'
 """The joint_state_filter's count of filtered states published."""
+
+
+def reported_median_and_p95(values: dict, key: str) -> tuple[str, str]:
+    """Return the median and p95 a status reports under ``key`` (with %s); 'n/a' if absent."""
+    return values.get(key % 'median', 'n/a'), values.get(key % 'p95', 'n/a')

@@ -274,10 +274,8 @@ class CellMonitor:
     def planner_latency(self) -> str:
         """Return the planner's reported latency 'median / p95 ms'."""
         values = self.status_values(status_keys.PLANNER)
-        median, p95 = (status_keys.WORKER_STEP % stat for stat in ('median', 'p95'))
-        if median not in values:
-            return 'n/a'
-        return f'{values[median]} / {values[p95]} ms'
+        median, p95 = status_keys.reported_median_and_p95(values, status_keys.WORKER_STEP)
+        return 'n/a' if median == 'n/a' else f'{median} / {p95} ms'
 
     def call(self, service_type, name: str, request, timeout: float = 30.0):
         """Call a service of the cell and return its response (TimeoutError if none)."""

@@ -67,7 +67,7 @@ def run(args) -> None:
             controller = monitor.status_values(status_keys.SIMULATOR)
             planner = monitor.status_values(status_keys.PLANNER)
             latency, step, start_error = (
-                [values.get(key % stat, 'n/a') for stat in ('median', 'p95')]
+                status_keys.reported_median_and_p95(values, key)
                 for values, key in ((controller, status_keys.COMMAND_LATENCY),
                                     (planner, status_keys.WORKER_STEP),
                                     (controller, status_keys.START_ERROR)))

@@ -78,7 +78,7 @@ class PhaseMeter:
         counters = {k: v - self.counters[k] for k, v in self._counters().items()}
         accepted, stale, brakes = (counters[key] for key in COUNTERS)
         planner = self.monitor.status_values(status_keys.PLANNER)
-        step = [planner.get(status_keys.WORKER_STEP % stat, 'n/a') for stat in ('median', 'p95')]
+        step = status_keys.reported_median_and_p95(planner, status_keys.WORKER_STEP)
         return (f'{name:7s} {wall:5.1f} s wall  real-time factor {sim / wall:5.2f}  commands '
                 f'{rate:5.1f} Hz  accepted {accepted:5d}  stale {stale:4d}  brakes {brakes:3d}'
                 f'  worker step median {step[0]} ms p95 {step[1]} ms  particles '
