@@ -1,4 +1,4 @@
-"""The cell launcher ends its nodes when it is itself ended with SIGTERM."""
+"""The cell launcher ends its nodes when it is itself ended, and keeps every log."""
 
 import os
 import signal
@@ -7,6 +7,7 @@ import sys
 import time
 
 from ros_harness import fresh_domain_id
+from storm_ros.tooling.cell_launcher import NodeProcess
 
 LAUNCHER = """
 import sys, time
@@ -45,3 +46,17 @@ def test_a_terminated_launcher_stops_its_nodes():
         for pid in (node, launcher.pid):
             if alive(pid):
                 os.kill(pid, signal.SIGKILL)
+
+
+def test_a_restarted_node_keeps_the_log_of_the_one_before(tmp_path):
+    domain = fresh_domain_id()
+    first = NodeProcess('joint_state_filter', domain, log_dir=tmp_path)
+    first.process.kill()
+    first.stop()
+    second = NodeProcess('joint_state_filter', domain, log_dir=tmp_path)
+    try:
+        assert second.log_path != first.log_path
+        assert second.log_path.name == 'joint_state_filter.restart1.log'
+        assert first.log_path.exists()
+    finally:
+        second.stop()

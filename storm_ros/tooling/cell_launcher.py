@@ -47,7 +47,12 @@ class NodeProcess:
     def __init__(self, node: str, domain_id: int, parameters: dict | None = None,
                  log_dir: str | Path | None = None, remaps: dict | None = None,
                  name: str | None = None, env: dict | None = None):
-        """Start the node now; ``env``: environment variables beyond this process's."""
+        """
+        Start the node now; ``env``: environment variables beyond this process's.
+
+        Its output goes to ``<name>.log`` in ``log_dir``; a restart into the same
+        folder writes ``<name>.restart<k>.log`` and keeps the earlier logs.
+        """
         self.node = node
         args = [sys.executable, '-m', f'storm_ros.nodes.{node}', '--ros-args']
         for key, value in (parameters or {}).items():
@@ -61,6 +66,10 @@ class NodeProcess:
         log_dir = Path(log_dir or tempfile.mkdtemp(prefix='storm_ros-'))
         log_dir.mkdir(parents=True, exist_ok=True)
         self.log_path = log_dir / f'{name or node}.log'
+        restarts = 0
+        while self.log_path.exists():
+            restarts += 1
+            self.log_path = log_dir / f'{name or node}.restart{restarts}.log'
         self._log = open(self.log_path, 'w')
         self.process = subprocess.Popen(args, env=env, stdout=self._log,
                                         stderr=subprocess.STDOUT)
