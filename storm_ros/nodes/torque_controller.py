@@ -278,8 +278,8 @@ class TorqueControllerNode(Node):
                 self._ball_due.restart(self.cell.time)
             self._publish_state()
             self._publish_latched_cloud()
-            reset = Header(stamp=seconds_to_stamp(self.cell.time), frame_id=self.robot.base_link)
-            self._resets_pub.publish(reset)
+            self._resets_pub.publish(Header(stamp=seconds_to_stamp(self.cell.time),
+                                            frame_id=self.robot.base_link))
             done.set()
 
         self._actions.put(reset)
