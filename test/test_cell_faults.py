@@ -106,9 +106,14 @@ def test_a_killed_node_is_reported_and_a_restart_recovers(cell, node, goal_index
     restarted_at = time.monotonic()
     if node == 'torque_controller':
         monitor.wait_for(lambda: monitor.sim_time() < moving_from, 120.0, 'the new clock')
-        monitor.wait_for(lambda: simulator(monitor).get('watchdog_state') == 'tracking'
-                         and float(simulator(monitor)['sim_time']) < moving_from,
-                         120.0, 'the new simulator to follow commands')
+
+        def new_simulator_tracking() -> bool:
+            # The dead simulator's last status stays until the new one reports, and it may
+            # predate moving_from: only a status no later than the new clock is the new one's.
+            values = simulator(monitor)
+            return (values.get('watchdog_state') == 'tracking'
+                    and float(values['sim_time']) <= min(monitor.sim_time() + 0.1, moving_from))
+        monitor.wait_for(new_simulator_tracking, 120.0, 'the new simulator to follow commands')
         print(f'restarted controller tracking after {time.monotonic() - restarted_at:.1f} s')
     if node == 'pointcloud_filter':
         try:

@@ -173,3 +173,58 @@ def test_a_simulator_waiting_between_the_planner_s_ticks_is_named(robot):
     finally:
         peer.close()
         process.stop()
+
+
+def test_a_goal_between_a_restarted_clock_s_first_states_and_its_clock_is_kept(robot):
+    """
+    A restarted simulator's states can reach the planner seconds before its /clock.
+
+    A goal that comes in between was sent for the new run: the clock's jump
+    back must not forget it, as it forgets the old run's goal.
+    """
+    domain = fresh_domain_id()
+    process = NodeProcess('mppi_planner', domain, {'use_sim_time': True})
+    peer = Peer(domain)
+    statuses = {}
+
+    def on_diagnostics(msg):
+        for status in msg.status:
+            statuses[status.name] = {v.key: v.value for v in status.values}
+
+    def controller_status() -> str:
+        return next((v for k, v in statuses.items() if k.endswith('/controller')), {}).get(
+            'status')
+
+    try:
+        clock = peer.node.create_publisher(Clock, topics.CLOCK, RELIABLE)
+        states = peer.node.create_publisher(JointState, topics.FILTERED_JOINT_STATES, SENSOR)
+        goals = peer.node.create_publisher(PoseStamped, topics.GOAL, RELIABLE)
+        peer.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, on_diagnostics, 10)
+        peer.wait_for(lambda: 'mppi_planner ready' in process.output(), 120.0, 'ready')
+        peer.wait_for(lambda: goals.get_subscription_count() > 0, 30.0, 'the goal subscriber')
+
+        def tick(t: float, with_clock: bool = True) -> None:
+            if with_clock:
+                clock.publish(Clock(clock=seconds_to_stamp(t)))
+            states.publish(make_joint_state(robot.joint_names, seconds_to_stamp(t),
+                                            robot.ready, np.zeros(robot.dof)))
+            peer.spin_for(0.02)
+
+        for k in range(50):  # the old run of the clock
+            tick(20.0 + 0.01 * k)
+        for _ in range(10):  # the new run's first state; its /clock not heard yet
+            tick(0.0, with_clock=False)
+        goal = load_goals()[0]
+        msg = PoseStamped(pose=arrays_to_pose(goal['position'], goal['orientation']))
+        msg.header.frame_id = 'panda_link0'
+        goals.publish(msg)
+        peer.wait_for(lambda: 'new goal from 0.000 s' in process.output(), 30.0, 'the goal')
+        for k in range(150):  # the new clock arrives and runs
+            tick(0.01 * k)
+        assert 'the clock went back' in process.output()
+        peer.wait_for(lambda: controller_status() == 'tracking goal', 30.0,
+                      f'a goal after the clock reset (status {controller_status()})')
+        assert process.alive()
+    finally:
+        peer.close()
+        process.stop()

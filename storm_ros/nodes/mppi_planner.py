@@ -156,6 +156,7 @@ class MPPIPlannerNode(Node):
         self._lock = threading.Lock()
         self._goal = None
         self._goal_applied_at = None  # stamp (s) of the first state planned for self._goal
+        self._goal_of_next_run = False  # self._goal came with the states of a restarted clock
         self._goal_after = 0  # seq of the last plan asked for before self._goal was sent
         self._goals = GoalSchedule()
         self._last_q = None
@@ -207,15 +208,27 @@ class MPPIPlannerNode(Node):
         self._goals.waiting = None  # its stamp was on the old run's clock
 
     def _on_clock_reset(self, _before: float, _after: float) -> None:
+        """
+        Forget the old run of the clock, and its goal (the worker's restart drops it too).
+
+        A goal that came after the new run's first states but before its
+        /clock (discovery of the restarted clock source can lag its states
+        by seconds) belongs to the new run: it is planned for again.
+        """
         with self._lock:
+            kept = None
+            if self._goal is not None and self._goal_of_next_run:
+                kept = self._goal, self._goal_applied_at
             self._forget_clock_run()
-            self._goal = self._goal_applied_at = None  # the worker's restart drops it too
+            self._goal = self._goal_applied_at = None
             self._discard_through = self.worker.last_request
             scene = self._scenes.flush()
         self.ball_tracker.reset()
         self.worker.restart()
         if scene is not None:
             self.worker.set_scene(scene[1])
+        if kept is not None:
+            self._apply_goal(*kept)
 
     # Inputs.
     def _worker_settings(self) -> MPPISettings:
@@ -269,8 +282,10 @@ class MPPIPlannerNode(Node):
     def _apply_goal(self, goal, stamp: float) -> None:
         """Plan for ``goal`` (position (3,), quaternion (4,)) from the state stamped ``stamp``."""
         position, quaternion = goal
+        clock = self.get_clock().now().nanoseconds * 1e-9
         with self._lock:
             self._goal, self._goal_applied_at = goal, stamp
+            self._goal_of_next_run = stamp < clock - self.options.current.stale_state_timeout
             self._goal_after = self.worker.last_request
         self.worker.set_goal(position, quaternion)
         self.reporter.log('new goal', f'new goal from {stamp:.3f} s: position '
