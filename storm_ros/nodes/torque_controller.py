@@ -145,7 +145,6 @@ class TorqueControllerNode(Node):
             self.robot, Scene.load(simulator_settings.scene_file), simulator_settings,
             self._controller_params.current, self._camera_params.current,
             self._depth_params.current, self.settings.control_period, self._on_transition)
-        self._apply_latency(self.settings)
         self._encode_state = JointStateEncoder(self.robot.joint_names)
         self._joint_state = b''  # the CDR bytes of the last /joint_states
         self._clock_msg = Clock()
@@ -167,6 +166,7 @@ class TorqueControllerNode(Node):
         self._frame_gate = FrameGate(self.settings.lockstep_frame_timeout)
         self._command_gate = CommandGate(self.settings.lockstep_timeout,
                                          self.settings.lockstep_startup_timeout)
+        self._apply_lockstep_settings(self.settings)
         self._last_cloud = None  # the last streamed PointCloud2, re-sent while held for
         if self.settings.mode == 'lockstep':
             self.create_subscription(Header, topics.FRAME_SETTLED, self._on_frame_settled,
@@ -229,17 +229,17 @@ class TorqueControllerNode(Node):
 
     def _on_node_settings(self, settings: TorqueControllerSettings) -> None:
         self.settings = settings
-        self._queue(self._apply_latency, settings)
-        self._queue(setattr, self._frame_gate, 'timeout', settings.lockstep_frame_timeout)
-        self._queue(setattr, self._command_gate, 'timeout', settings.lockstep_timeout)
-        self._queue(setattr, self._command_gate, 'startup_timeout',
-                    settings.lockstep_startup_timeout)
+        self._queue(self._apply_lockstep_settings, settings)
 
     def _on_frame_settled(self, msg: Header) -> None:
         self._queue(self._frame_gate.settled, stamp_to_seconds(msg.stamp))
 
-    def _apply_latency(self, settings: TorqueControllerSettings) -> None:
+    def _apply_lockstep_settings(self, settings: TorqueControllerSettings) -> None:
+        """Apply the emulated latency and the gates' timeouts (physics thread, or start-up)."""
         self.cell.latency = settings.lockstep_latency if settings.mode == 'lockstep' else 0.0
+        self._frame_gate.timeout = settings.lockstep_frame_timeout
+        self._command_gate.timeout = settings.lockstep_timeout
+        self._command_gate.startup_timeout = settings.lockstep_startup_timeout
 
     def _on_camera_settings(self, _) -> None:
         self._queue(self.cell.camera.configure, self._camera_params.current,
