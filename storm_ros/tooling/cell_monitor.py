@@ -10,7 +10,7 @@ CDR bytes until asked for (clearance too is computed then). Clearance is the
 smallest signed distance between the robot's collision spheres (all links but
 the fixed base) and the scene's obstacles, evaluated at every commanded
 state (moving obstacles where they were at its stamp: their script restarts at
-each ``reset_arm``, whose reply names the sim time).
+each ``reset_arm``, whose sim time /storm/resets gives).
 """
 
 import atexit
@@ -296,7 +296,7 @@ class CellMonitor:
                         for name, value in values.items()])
         return self.call(SetParameters, f'/{node}/set_parameters', request).results
 
-    def reset_arm(self, timeout: float = 15.0) -> float:
+    def reset_arm(self, timeout: float = 30.0) -> float:
         """
         Put the simulated arm back at its initial configuration; return the reset's sim time.
 
