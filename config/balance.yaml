@@ -15,7 +15,11 @@ mppi_planner:
     # The arm hardly moves: fewer particles and no self-collision term keep the loop
     # fast; no scene, so no scene-collision term.
     num_particles: 200
-    self_collision_model: none
-    scene_collision_mode: 'off'
-    # The tray stays where it starts (the held pose) but may tilt: that is the task.
-    pose_orientation_weight: 5.0
+    cost:
+      self_collision:
+        model: none
+      scene_collision:
+        mode: 'off'
+      # The tray stays where it starts (the held pose) but may tilt: that is the task.
+      pose:
+        orientation_weight: 5.0

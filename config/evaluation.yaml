@@ -73,11 +73,11 @@ ablations:
       stay out of self-collision (0 steps) at the price of not reaching; without
       it, it reaches into collision.
     goals: self_collision_targets
-    common: {scene_collision_mode: 'off'}
+    common: {cost.scene_collision.mode: 'off'}
     rows:
-      - {label: '0', parameters: {collision_weight: 0.0}}
-      - {label: '50', parameters: {collision_weight: 50.0}}
-      - {label: '1000', parameters: {collision_weight: 1000.0}}
+      - {label: '0', parameters: {cost.self_collision.weight: 0.0}}
+      - {label: '50', parameters: {cost.self_collision.weight: 50.0}}
+      - {label: '1000', parameters: {cost.self_collision.weight: 1000.0}}
   # The hard poses keep every joint inside the inner 60 % of its range; the
   # self-collision targets pull joints to their limits (paper Table 4).
   joint_limit_weight:
@@ -86,24 +86,24 @@ ablations:
       Goals: the five self-collision targets, which pull joints to their limits
       (the hard poses keep every joint in the inner 60 % of its range); scene cost
       off. Steps: control steps (10 ms) with a measured joint outside the soft
-      limits (`joint_limit_margin` of the range inside the hard limits), summed
+      limits (`cost.joint_limits.margin` of the range inside the hard limits), summed
       over a row's poses. The paper: 1624 / 218 / 49 / 0 / 0 steps at weights 0 /
       50 / 100 / 500 / 1000.
     goals: self_collision_targets
-    common: {scene_collision_mode: 'off'}
+    common: {cost.scene_collision.mode: 'off'}
     rows:
-      - {label: '0', parameters: {joint_limit_weight: 0.0}}
-      - {label: '50', parameters: {joint_limit_weight: 50.0}}
-      - {label: '100', parameters: {joint_limit_weight: 100.0}}
-      - {label: '500', parameters: {joint_limit_weight: 500.0}}
-      - {label: '1000', parameters: {joint_limit_weight: 1000.0}}
+      - {label: '0', parameters: {cost.joint_limits.weight: 0.0}}
+      - {label: '50', parameters: {cost.joint_limits.weight: 50.0}}
+      - {label: '100', parameters: {cost.joint_limits.weight: 100.0}}
+      - {label: '500', parameters: {cost.joint_limits.weight: 500.0}}
+      - {label: '1000', parameters: {cost.joint_limits.weight: 1000.0}}
       # The same weights with exact joint encoders (no measurement noise): are the steps
       # beyond at high weights the noise or the arm?
-      - {label: '0 exact encoders', parameters: {joint_limit_weight: 0.0},
+      - {label: '0 exact encoders', parameters: {cost.joint_limits.weight: 0.0},
          torque_controller: {sim.position_noise: 0.0}}
-      - {label: '500 exact encoders', parameters: {joint_limit_weight: 500.0},
+      - {label: '500 exact encoders', parameters: {cost.joint_limits.weight: 500.0},
          torque_controller: {sim.position_noise: 0.0}}
-      - {label: '1000 exact encoders', parameters: {joint_limit_weight: 1000.0},
+      - {label: '1000 exact encoders', parameters: {cost.joint_limits.weight: 1000.0},
          torque_controller: {sim.position_noise: 0.0}}
   manipulability_weight:
     title: 'Manipulability weight (paper Fig. 6)'
@@ -111,18 +111,18 @@ ablations:
       The six hard poses at manipulability weights 0, 10 (default) and 100.
     goals: hard_poses
     rows:
-      - {label: '0', parameters: {manipulability_weight: 0.0}}
-      - {label: '10', parameters: {manipulability_weight: 10.0}}
-      - {label: '100', parameters: {manipulability_weight: 100.0}}
+      - {label: '0', parameters: {cost.manipulability.weight: 0.0}}
+      - {label: '10', parameters: {cost.manipulability.weight: 10.0}}
+      - {label: '100', parameters: {cost.manipulability.weight: 100.0}}
   stop_weight:
     title: 'Stop weight (paper Fig. 6)'
     about: >-
       The six hard poses at stop weights 0, 100 (default) and 1000.
     goals: hard_poses
     rows:
-      - {label: '0', parameters: {stop_weight: 0.0}}
-      - {label: '100', parameters: {stop_weight: 100.0}}
-      - {label: '1000', parameters: {stop_weight: 1000.0}}
+      - {label: '0', parameters: {cost.stop.weight: 0.0}}
+      - {label: '100', parameters: {cost.stop.weight: 100.0}}
+      - {label: '1000', parameters: {cost.stop.weight: 1000.0}}
   halton_vs_random:
     title: 'Halton vs pseudo-random sampling (paper Fig. 7)'
     about: >-
@@ -151,8 +151,8 @@ ablations:
       ones (the default).
     goals: hard_poses
     rows:
-      - {label: squared (Eq 1), parameters: {pose_norm: squared}}
-      - {label: linear (released STORM), parameters: {pose_norm: linear}}
+      - {label: squared (Eq 1), parameters: {cost.pose.norm: squared}}
+      - {label: linear (released STORM), parameters: {cost.pose.norm: linear}}
   # Issue 3's stopping options (docs/decisions.md, "Choices"): coast-then-brake particles,
   # random noise signs, and the acceleration that Eq 2's stop bound assumes.
   stopping:
@@ -171,11 +171,11 @@ ablations:
   stop_acceleration_fraction:
     title: "Acceleration of Eq 2's stop bound"
     about: >-
-      The six hard poses with the default `stop_acceleration_fraction` and 0.02.
+      The six hard poses with the default `cost.stop.acceleration_fraction` and 0.02.
     goals: hard_poses
     rows:
       - {label: default, parameters: {}}
-      - {label: '0.02', parameters: {stop_acceleration_fraction: 0.02}}
+      - {label: '0.02', parameters: {cost.stop.acceleration_fraction: 0.02}}
   # Paper section 5.2.4 / Fig. 6c on issue 3's overshoot goals: the stop cost on and
   # off, at the default horizon (1.95 s) and at 30 steps of 0.02 s (0.6 s), there
   # also with the paper's costs and sampler alone.
@@ -190,15 +190,15 @@ ablations:
     goals: translations
     rows:
       - {label: stop 100, parameters: {}}
-      - {label: stop 0, parameters: {stop_weight: 0.0}}
+      - {label: stop 0, parameters: {cost.stop.weight: 0.0}}
       - {label: 0.6 s stop 100, parameters: &short_horizon {horizon: 30, uniform_steps: 30,
                                                             max_dt: 0.02}}
-      - {label: 0.6 s stop 0, parameters: {<<: *short_horizon, stop_weight: 0.0}}
+      - {label: 0.6 s stop 0, parameters: {<<: *short_horizon, cost.stop.weight: 0.0}}
       # The paper's costs and sampler: no velocity damping, and no braking particle
       # (its delay outlasts the horizon, so it is the mean).
       - {label: 0.6 s paper stop 100, parameters: &paper_short {
-          <<: *short_horizon, velocity_weight: 0.0, braking_delays: [10.0]}}
-      - {label: 0.6 s paper stop 0, parameters: {<<: *paper_short, stop_weight: 0.0}}
+          <<: *short_horizon, cost.velocity.weight: 0.0, braking_delays: [10.0]}}
+      - {label: 0.6 s paper stop 0, parameters: {<<: *paper_short, cost.stop.weight: 0.0}}
   # Issue 17's emulated planner latency (the torque_controller's lockstep_latency) on
   # the Table 2 poses, the planner's delay compensation set to the latency and off. In
   # lockstep the planner measures no latency, so 'auto' (the default) would be off.
@@ -228,7 +228,7 @@ ablations:
     about: >-
       Table 2's ten goals, trials of 10 s, with the fixed noise set used as it is
       (`flip_signs` off, the default until 2026-12-17); compare with Table 2's row.
-      The rows with 1000 particles and `pose_norm: axis_angle` that this
+      The rows with 1000 particles and `cost.pose.norm: axis_angle` that this
       experiment had before random signs are in docs/decisions.md.
     goals: paper_poses
     trial_duration: 10.0

@@ -17,4 +17,6 @@ mppi_planner:
     # The grid shows the box where it was, not where it is going: a wider margin makes
     # the arm give way earlier. Measured in lockstep at 0.3 m/s: margin 0.03 m, 1003
     # steps in contact; 0.08 m, none, sphere clearance >= 38 mm (docs/moving.md).
-    scene_collision_margin: 0.08
+    cost:
+      scene_collision:
+        margin: 0.08

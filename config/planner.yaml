@@ -42,19 +42,41 @@ mppi_planner:
     # command leaves the arm at most one planning period behind: 0.26 rad at the fastest
     # joint limit (2.61 rad/s) over 0.1 s.
     restart_threshold: 0.5
-    pose_position_weight: 150.0
-    pose_orientation_weight: 20.0
-    position_axis_weights: [1.0, 1.0, 1.0]
-    orientation_axis_weights: [1.0, 1.0, 1.0]
-    pose_norm: linear
-    stop_weight: 100.0
-    stop_acceleration_fraction: 0.05
-    velocity_weight: 5.0
-    joint_limit_weight: 100.0
-    joint_limit_margin: 0.1
-    manipulability_weight: 10.0
-    manipulability_threshold: 0.05
-    collision_weight: 1000.0
+    # One section per cost term (storm_ros.mpc.costs.registry): cost.<term>.<field>.
+    cost:
+      pose:
+        position_weight: 150.0
+        orientation_weight: 20.0
+        position_axis_weights: [1.0, 1.0, 1.0]
+        orientation_axis_weights: [1.0, 1.0, 1.0]
+        norm: linear
+      stop:
+        weight: 100.0
+        acceleration_fraction: 0.05
+      velocity:
+        weight: 5.0
+      joint_limits:
+        weight: 100.0
+        margin: 0.1
+      manipulability:
+        weight: 10.0
+        threshold: 0.05
+      self_collision:
+        weight: 1000.0
+        margin: 0.02
+        model: pruned
+        fallback: true
+      scene_collision:
+        weight: 1000.0
+        mode: binary
+        margin: 0.03
+        interpolation: nearest
+      tray_tilt:
+        weight: 100.0
+        limit: 0.1
+      ball:
+        weight: 300.0
+        timeout: 0.2
     # With a stride > 1 the collision terms check steps 0..first-1, then every stride-th
     # step and the last; the others take their nearest checked step's cost, whose spheres
     # are inflated by how far they can move in between (storm_ros.mpc.costs.collision_steps).
@@ -66,18 +88,8 @@ mppi_planner:
     # evaluation's settings are config/balance.yaml).
     task: reach
     balance_scene_file: config/scene_balance.yaml
-    ball_weight: 300.0
-    tray_tilt_limit: 0.1
-    tray_tilt_weight: 100.0
-    ball_timeout: 0.2
     device: cpu
-    # Collision terms (storm_ros.mpc.mppi_settings.CollisionSettings).
-    self_collision_model: pruned
-    self_collision_fallback: true
-    self_collision_margin: 0.02
-    scene_collision_mode: binary
-    scene_collision_margin: 0.03
-    scene_collision_interpolation: nearest
+    # Collision kernels and scene grid (storm_ros.mpc.mppi_settings.CollisionSettings).
     compile_kernels: true
     scene_grid_resolution: 0.02
     scene_grid_lower: [-0.3, -0.8, -0.1]

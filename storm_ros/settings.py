@@ -3,6 +3,8 @@ Typed settings of the core objects, with the metadata that ROS parameters need.
 
 A settings class is a frozen dataclass whose fields are declared with
 ``setting(...)``: type (from the annotation), description, range, read-only.
+A field whose type is itself a settings class is a section: its fields are
+named ``<section>.<field>`` (nested mappings in YAML, dotted ROS parameters).
 The *values* live in one place, the node's parameter file under ``config/``
 (``<node>: ros__parameters: {...}``); ``load_settings`` reads them. The nodes map
 fields one-to-one onto ROS parameters (storm_ros.nodes.parameters), so the
@@ -35,6 +37,33 @@ def setting(description: str, low: float | None = None, high: float | None = Non
         'read_only': read_only, 'group': group})
 
 
+def leaf_fields(cls, prefix: str = ''):
+    """Yield (dotted name, owning class, field) of every setting of ``cls``, sections opened."""
+    hints = typing.get_type_hints(cls)
+    for field in dataclasses.fields(cls):
+        if dataclasses.is_dataclass(hints[field.name]):
+            yield from leaf_fields(hints[field.name], f'{prefix}{field.name}.')
+        else:
+            yield prefix + field.name, cls, field
+
+
+def leaf_values(instance) -> dict:
+    """Return {dotted name: value} of every setting of a settings instance."""
+    return _flatten(dataclasses.asdict(instance))
+
+
+def nested(values: dict) -> dict:
+    """Turn {dotted name: value} into nested mappings, one level per dot."""
+    mapping = {}
+    for name, value in values.items():
+        *sections, last = name.split('.')
+        node = mapping
+        for section in sections:
+            node = node.setdefault(section, {})
+        node[last] = value
+    return mapping
+
+
 def settings_group(instance, group: str) -> dict:
     """Return {name: value} of the fields of a settings instance declared in ``group``."""
     return {field.name: getattr(instance, field.name) for field in dataclasses.fields(instance)
@@ -43,8 +72,9 @@ def settings_group(instance, group: str) -> dict:
 
 def changed_read_only(old, new) -> list[str]:
     """Return the names of the read-only fields whose values differ between two instances."""
-    return [field.name for field in dataclasses.fields(old) if field.metadata['read_only']
-            and getattr(old, field.name) != getattr(new, field.name)]
+    old_values, new_values = leaf_values(old), leaf_values(new)
+    return [name for name, _, field in leaf_fields(type(old)) if field.metadata['read_only']
+            and old_values[name] != new_values[name]]
 
 
 def field_type(cls, field: dataclasses.Field):
@@ -55,10 +85,10 @@ def field_type(cls, field: dataclasses.Field):
     return annotation, False
 
 
-def _coerce(cls, field, value):
+def _coerce(cls, field, value, name: str):
     base, is_list = field_type(cls, field)
     if is_list and (isinstance(value, (str, bytes)) or not hasattr(value, '__iter__')):
-        raise ValueError(f'{field.name} must be a list of {base.__name__}')
+        raise ValueError(f'{name} must be a list of {base.__name__}')
     values = list(value) if is_list else [value]
     out = []
     for item in values:
@@ -67,36 +97,50 @@ def _coerce(cls, field, value):
         if base is float and isinstance(item, (int, float)) and not isinstance(item, bool):
             item = float(item)
         if not isinstance(item, base) or (base is int and isinstance(item, bool)):
-            raise ValueError(f'{field.name} must be {base.__name__}, got {item!r}')
+            raise ValueError(f'{name} must be {base.__name__}, got {item!r}')
         out.append(item)
     return out if is_list else out[0]
 
 
-def check_field(cls, field: dataclasses.Field, value):
-    """Coerce and range-check one value; raise ValueError naming the setting."""
-    value = _coerce(cls, field, value)
+def check_field(cls, field: dataclasses.Field, value, name: str | None = None):
+    """Coerce and range-check one value; raise ValueError naming the setting (``name``)."""
+    name = name or field.name
+    value = _coerce(cls, field, value, name)
     meta = field.metadata
     items = value if isinstance(value, list) else [value]
     for item in items:
         if isinstance(item, float) and not math.isfinite(item):
-            raise ValueError(f'{field.name} must be finite, got {item}')
+            raise ValueError(f'{name} must be finite, got {item}')
         if meta['low'] is not None and item < meta['low']:
-            raise ValueError(f'{field.name} must be >= {meta["low"]}, got {item}')
+            raise ValueError(f'{name} must be >= {meta["low"]}, got {item}')
         if meta['high'] is not None and item > meta['high']:
-            raise ValueError(f'{field.name} must be <= {meta["high"]}, got {item}')
+            raise ValueError(f'{name} must be <= {meta["high"]}, got {item}')
         if meta['choices'] is not None and item not in meta['choices']:
-            raise ValueError(f'{field.name} must be one of {meta["choices"]}, got {item!r}')
+            raise ValueError(f'{name} must be one of {meta["choices"]}, got {item!r}')
     return value
 
 
-def settings_from_mapping(cls, mapping: dict, source: str = 'settings'):
-    """Build and validate ``cls`` from a mapping; every field must be present, no extras."""
+def settings_from_mapping(cls, mapping: dict, source: str = 'settings', prefix: str = ''):
+    """
+    Build and validate ``cls`` from a mapping; every field must be present, no extras.
+
+    A section's value is a nested mapping; ``prefix`` names the section being built.
+    """
     fields = {field.name: field for field in dataclasses.fields(cls)}
-    missing = sorted(set(fields) - set(mapping))
-    extra = sorted(set(mapping) - set(fields))
+    missing = sorted(prefix + name for name in set(fields) - set(mapping))
+    extra = sorted(prefix + name for name in set(mapping) - set(fields))
     if missing or extra:
         raise ValueError(f'{source}: missing {missing}, unknown {extra}')
-    values = {name: check_field(cls, field, mapping[name]) for name, field in fields.items()}
+    hints = typing.get_type_hints(cls)
+    values = {}
+    for name, field in fields.items():
+        if not dataclasses.is_dataclass(hints[name]):
+            values[name] = check_field(cls, field, mapping[name], prefix + name)
+        elif isinstance(mapping[name], dict):
+            values[name] = settings_from_mapping(hints[name], mapping[name], source,
+                                                 f'{prefix}{name}.')
+        else:
+            raise ValueError(f'{source}: {prefix}{name} must be a mapping of settings')
     instance = cls(**values)
     check = getattr(instance, 'check', None)
     if check is not None:
@@ -104,19 +148,22 @@ def settings_from_mapping(cls, mapping: dict, source: str = 'settings'):
     return instance
 
 
-def updated(instance, changes: dict):
-    """Return a copy of a settings instance with ``changes`` applied and validated."""
-    cls = type(instance)
-    fields = {field.name: field for field in dataclasses.fields(cls)}
+def updated(instance, changes: dict, start_up: bool = False):
+    """
+    Return a copy of a settings instance with ``changes`` {dotted name: value} applied.
+
+    Read-only settings may change only with ``start_up`` (settings for a new object).
+    """
+    fields = {name: field for name, _, field in leaf_fields(type(instance))}
     unknown = sorted(set(changes) - set(fields))
     if unknown:
         raise ValueError(f'unknown settings {unknown}')
     for name in changes:
-        if fields[name].metadata['read_only']:
+        if fields[name].metadata['read_only'] and not start_up:
             raise ValueError(f'{name} is read-only')
-    mapping = dataclasses.asdict(instance)
-    mapping.update(changes)
-    return settings_from_mapping(cls, mapping)
+    values = leaf_values(instance)
+    values.update(changes)
+    return settings_from_mapping(type(instance), nested(values))
 
 
 def parameter_file_values(relative_path: str, node_name: str) -> dict:
@@ -144,6 +191,6 @@ def _flatten(mapping: dict, prefix: str = '') -> dict:
 def load_settings(cls, relative_path: str, node_name: str, prefix: str = ''):
     """Build settings ``cls`` from a package parameter file (fields named ``prefix + name``)."""
     values = parameter_file_values(relative_path, node_name)
-    names = {field.name for field in dataclasses.fields(cls)}
-    mapping = {name: values[prefix + name] for name in names if prefix + name in values}
-    return settings_from_mapping(cls, mapping, f'{relative_path} [{node_name}]')
+    mapping = {name: values[prefix + name] for name, _, _ in leaf_fields(cls)
+               if prefix + name in values}
+    return settings_from_mapping(cls, nested(mapping), f'{relative_path} [{node_name}]')

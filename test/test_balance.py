@@ -12,8 +12,8 @@ from storm_ros import topics
 from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.control.reference import JointCommand
 from storm_ros.estimation.ball_tracker import BallTracker
-from storm_ros.mpc.costs.ball import BallCost, GRAVITY
-from storm_ros.mpc.costs.stack import TERM_NAMES
+from storm_ros.mpc.costs.ball import BallCost, GRAVITY, TrayTiltCost, TrayTiltSettings
+from storm_ros.mpc.costs.registry import TERM_NAMES
 from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.mpc.planner import Planner
 from storm_ros.nodes.messages import seconds_to_stamp
@@ -87,13 +87,13 @@ def test_the_model_and_the_simulated_ball_roll_the_same_way(robot, cell):
     start, duration = sim.ball_in_tray()[:2], 0.5
     tray_rotation, _ = sim.tray_pose()
     velocity = tray_rotation.T @ sim.data.qvel[robot.dof:robot.dof + 3]  # the free joint's
-    ball = planner.controller.costs.ball
+    ball = planner.controller.costs['ball']
     ball.set_state(start, velocity[:2])
     rotation, position = robot.ee_frame(sim.position)
     pose12 = torch.as_tensor(np.concatenate([rotation.ravel(), position])[None].repeat(50, 0),
                              dtype=torch.float32)
     coasting = velocity[:2] * duration
-    predicted = ball.rollout(pose12, torch.full((50,), duration / 50))[0, -1].numpy() - start
+    predicted = ball.ball_rollout(pose12, torch.full((50,), duration / 50))[0, -1].numpy() - start
     predicted -= coasting
     hold(cell, q, duration)
     moved = sim.ball_in_tray()[:2] - start - coasting
@@ -104,8 +104,15 @@ def test_the_model_and_the_simulated_ball_roll_the_same_way(robot, cell):
     assert 0.4 < np.linalg.norm(moved) / np.linalg.norm(predicted) < 0.8
 
 
-def tray_cost(scene) -> BallCost:
-    return BallCost(scene.tray, torch.device('cpu'), torch.float64)
+def tray_terms(robot, scene, tilt_limit: float) -> tuple[BallCost, TrayTiltCost]:
+    """Return the ball and tilt terms on the scene's tray (float64, default weights)."""
+    kinematics = robot.kinematics(dtype=torch.float64)
+    cost = MPPISettings.defaults().cost
+    ball = BallCost(cost.ball, kinematics)
+    tilt = TrayTiltCost(TrayTiltSettings(cost.tray_tilt.weight, tilt_limit), kinematics)
+    for term in (ball, tilt):
+        term.set_tray(scene.tray)
+    return ball, tilt
 
 
 def ee_poses(tray_rotations: np.ndarray, mount: np.ndarray) -> torch.Tensor:
@@ -114,19 +121,19 @@ def ee_poses(tray_rotations: np.ndarray, mount: np.ndarray) -> torch.Tensor:
     return torch.as_tensor(np.concatenate([ee.reshape(-1, 9), np.zeros((len(ee), 3))], 1))
 
 
-def test_ball_model_keeps_its_velocity_on_a_level_tray_and_rolls_downhill(scene):
-    cost = tray_cost(scene)
+def test_ball_model_keeps_its_velocity_on_a_level_tray_and_rolls_downhill(robot, scene):
+    cost, tilt_cost = tray_terms(robot, scene, 0.02)
     mount = scene.tray.rotation
     h, dt = 40, torch.full((40,), 0.025)
     cost.set_state([0.05, -0.02], [0.1, 0.0])
-    level = cost.rollout(ee_poses(np.repeat(np.eye(3)[None], h, 0), mount), dt)[0].numpy()
+    level = cost.ball_rollout(ee_poses(np.repeat(np.eye(3)[None], h, 0), mount), dt)[0].numpy()
     np.testing.assert_allclose(level[:, 0], 0.05 + 0.1 * 0.025 * np.arange(1, h + 1), atol=1e-12)
     np.testing.assert_allclose(level[:, 1], -0.02, atol=1e-12)
     angle = 0.05  # the tray's +x edge goes down: rotation about y by +angle
     tilt = np.array([[math.cos(angle), 0, math.sin(angle)], [0, 1, 0],
                      [-math.sin(angle), 0, math.cos(angle)]])
     cost.set_state([0.0, 0.0], [0.0, 0.0])
-    downhill = cost.rollout(ee_poses(np.repeat(tilt[None], h, 0), mount), dt)[0].numpy()
+    downhill = cost.ball_rollout(ee_poses(np.repeat(tilt[None], h, 0), mount), dt)[0].numpy()
     time = 0.025 * h
     expected = 0.5 * GRAVITY * math.sin(angle) * time ** 2
     assert downhill[-1, 0] == pytest.approx(expected, rel=0.05)
@@ -134,7 +141,7 @@ def test_ball_model_keeps_its_velocity_on_a_level_tray_and_rolls_downhill(scene)
     distance = cost.distance(ee_poses(np.repeat(tilt[None], h, 0), mount), dt)
     assert distance.shape == (1, h)
     assert distance[0, -1].item() == pytest.approx(np.linalg.norm(downhill[-1]))
-    excess = cost.tilt_excess(ee_poses(np.stack([np.eye(3), tilt]), mount), 0.02)
+    excess = tilt_cost.tilt_excess(ee_poses(np.stack([np.eye(3), tilt]), mount))
     np.testing.assert_allclose(excess.numpy(), [0.0, angle - 0.02], atol=1e-9)
 
 
@@ -144,15 +151,15 @@ def test_balance_terms_only_in_the_balance_task(robot):
     for task in ('reach', 'balance'):
         planner = Planner(updated(MPPISettings.defaults(), {'task': task}),
                           CollisionSettings.defaults(), robot)
-        rotation, origin = planner.controller.costs.ball.tray.pose(*robot.ee_frame(q))
+        rotation, origin = planner.controller.costs['ball'].tray.pose(*robot.ee_frame(q))
         planner.set_ball(0.0, origin + rotation @ [0.05, 0.0, 0.02], np.zeros(3))
         costs[task] = planner.step(0.0, q, np.zeros(robot.dof), np.zeros(robot.dof)).costs
-        assert planner.controller.costs.ball.tray is not None
+        assert planner.controller.costs['ball'].tray is not None
     assert 'ball' not in costs['reach'] and 'tray_tilt' not in costs['reach']
     assert costs['balance']['ball'] > 0
-    ball = planner.controller.costs.ball
+    ball = planner.controller.costs['ball']
     np.testing.assert_allclose(ball.position.numpy(), [0.05, 0.0], atol=1e-6)
-    late = planner.controller.settings.ball_timeout + 0.01
+    late = ball.settings.timeout + 0.01
     planner.step(late, q, np.zeros(robot.dof), np.zeros(robot.dof))
     assert not ball.active, 'an old ball estimate pauses the ball term'
 
@@ -161,7 +168,7 @@ def test_a_planner_with_every_term_active_reports_all_term_names_in_order(robot)
     q = robot.named_configurations['ready']
     planner = Planner(updated(MPPISettings.defaults(), {'task': 'balance'}),
                       CollisionSettings.defaults(), robot)
-    rotation, origin = planner.controller.costs.ball.tray.pose(*robot.ee_frame(q))
+    rotation, origin = planner.controller.costs['ball'].tray.pose(*robot.ee_frame(q))
     planner.set_ball(0.0, origin + rotation @ [0.05, 0.0, 0.02], np.zeros(3))
     box = np.random.default_rng(0).uniform([0.5, -0.1, 0.3], [0.6, 0.1, 0.4], (200, 3))
     grid = DistanceGrid.from_points(box, [-0.6, -1.0, -0.02], [1.2, 1.0, 1.2], 0.05)

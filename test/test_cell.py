@@ -77,7 +77,7 @@ def test_obstacle_across_the_path_is_avoided(cell):
     assert contact_steps(monitor, 'obstacle') == 0
 
 
-@pytest.mark.cell_parameters({'mppi_planner': {'scene_collision_mode': 'off'}})
+@pytest.mark.cell_parameters({'mppi_planner': {'cost.scene_collision.mode': 'off'}})
 def test_without_the_collision_cost_the_same_goal_collides(cell):
     _, monitor = cell
     _, clearance = run_detour(monitor)
@@ -96,21 +96,21 @@ def test_parameter_change_takes_effect_and_bad_values_are_refused(cell):
     monitor.send_goal(goal['position'], goal['orientation'])
     monitor.wait_for(lambda: monitor.sim_time() > 1.0, 120.0, 'one second of motion')
     version = int(planner_values(monitor).get('settings_version', 0))
-    result = monitor.set_parameters('mppi_planner', {'pose_position_weight': 300.0})[0]
+    result = monitor.set_parameters('mppi_planner', {'cost.pose.position_weight': 300.0})[0]
     assert result.successful, result.reason
 
     def applied():
         values = planner_values(monitor)
         return int(values.get('settings_version', 0)) > version and values
     values = monitor.wait_for(applied, 60.0, 'the new settings in the diagnostics')
-    assert float(values['pose_position_weight']) == 300.0
+    assert float(values['cost.pose.position_weight']) == 300.0
     # Sim time from the planner accepting the parameter to its first plan with it.
     delay = float(values['settings_applied_at']) - float(values['settings_accepted_at'])
     assert 0.0 <= delay <= 2 * PERIOD + 1e-6, f'applied {delay:.3f} s after acceptance'
 
-    refused = monitor.set_parameters('mppi_planner', {'pose_position_weight': -1.0})[0]
+    refused = monitor.set_parameters('mppi_planner', {'cost.pose.position_weight': -1.0})[0]
     assert not refused.successful and refused.reason
-    monitor.wait_for(lambda: float(planner_values(monitor)['pose_position_weight']) == 300.0,
+    monitor.wait_for(lambda: float(planner_values(monitor)['cost.pose.position_weight']) == 300.0,
                      30.0, 'the diagnostics to show the kept weight')
     reached = monitor.wait_until_reached(goal, timeout=8.0, position_tolerance=2e-3,
                                          quaternion_tolerance=0.2)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.mpc.costs.collision_steps import CollisionSteps, lever_arms
-from storm_ros.mpc.costs.scene_collision import SceneCollisionCost
+from storm_ros.mpc.costs.scene_collision import SceneCollisionCost, SceneCollisionSettings
 from storm_ros.mpc.rollout import integrate
 from storm_ros.mpc.schedule import time_steps
 import torch
@@ -55,7 +55,7 @@ def test_a_contact_between_checked_steps_is_caught_by_the_sweep(robot, kinematic
     rollout.kinematics = kinematics(rollout.q.reshape(-1, robot.dof), jacobian=False)
     hand = kinematics.link_poses(rollout.q[0], ['panda_hand_tcp'])[1][:, 0].numpy()  # (8, 3)
     block = hand[2] + np.stack(np.meshgrid(*[np.linspace(-0.01, 0.01, 5)] * 3), -1).reshape(-1, 3)
-    scene = SceneCollisionCost(kinematics, margin=0.0)
+    scene = SceneCollisionCost(SceneCollisionSettings(1.0, 'binary', 0.0, 'nearest'), kinematics)
     scene.set_grid(DistanceGrid.from_points(block, (-1.0, -1.0, -0.2), (1.2, 1.0, 1.2), 0.01))
     steps = CollisionSteps(kinematics)
     every, owner_all = steps(rollout, 8, 1)

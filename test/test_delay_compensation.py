@@ -1,13 +1,12 @@
 """Delay compensation: the start delay setting and the predicted start state (core, no ROS)."""
 
-import dataclasses
-
 import numpy as np
 import pytest
 from storm_ros.control.reference import followed
 from storm_ros.mpc.delay import DelayEstimator, MAX_AUTO_DELAY, parse_delay
 from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.mpc.planner import Planner
+from storm_ros.settings import updated
 
 
 def test_delay_settings():
@@ -30,9 +29,9 @@ def test_delay_settings():
 
 def planner_with_two_plans(robot):
     """Return a Planner that sent two plans (1.0 s and 1.02 s, 50 ms delay), and those plans."""
-    settings = dataclasses.replace(MPPISettings.defaults(), num_particles=64)
-    collision = dataclasses.replace(CollisionSettings.defaults(), self_collision_model='none')
-    planner = Planner(settings, collision, robot)
+    settings = updated(MPPISettings.defaults(), {
+        'num_particles': 64, 'cost.self_collision.model': 'none'}, start_up=True)
+    planner = Planner(settings, CollisionSettings.defaults(), robot)
     planner.controller.set_goal([0.4, 0.3, 0.4], [1.0, 0.0, 0.0, 0.0])
     zeros = np.zeros(robot.dof)
     first = planner.step(1.0, robot.ready, zeros, zeros, 0.05)

@@ -1,7 +1,6 @@
 """scripts/evaluate reaching, reduced: two poses and one ablation row in a lockstep cell."""
 
 import csv
-import dataclasses
 
 import numpy as np
 from ros_harness import fresh_domain_id
@@ -9,7 +8,7 @@ from storm_ros.data import load_yaml
 from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.nodes.mppi_planner import PlannerNodeSettings
 from storm_ros.nodes.torque_controller import TorqueControllerSettings
-from storm_ros.settings import updated
+from storm_ros.settings import leaf_fields, updated
 from storm_ros.sim.simulated_cell import file_settings
 from storm_ros.sim.simulator import SimulatorSettings
 from storm_ros.tooling.evaluation import reaching, report
@@ -70,7 +69,7 @@ def test_every_ablation_row_sets_valid_planner_and_simulator_parameters():
     for trial in trials:
         for groups, parameters in ((planner, trial.parameters),
                                    (simulator, trial.simulator_parameters)):
-            names = [{prefix + field.name for field in dataclasses.fields(s)}
+            names = [{name for name, _, _ in leaf_fields(type(s), prefix)}
                      for s, prefix in groups]
             assert set(parameters) <= set().union(*names), trial
             for (defaults, prefix), fields in zip(groups, names):

@@ -7,12 +7,11 @@ controller ``latency`` later (SimulatedCell.latency, the torque_controller's
 lockstep_latency), the physics runs on in between.
 """
 
-import dataclasses
-
 import numpy as np
 import pytest
 from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.mpc.planner import Planner
+from storm_ros.settings import updated
 from storm_ros.sim.simulated_cell import SimulatedCell
 from storm_ros.tooling.demo import load_goals
 
@@ -24,10 +23,10 @@ SECONDS = 4.0
 
 def reach(robot, goal, latency: float, delay: float | None) -> dict:
     """Run SECONDS of closed loop; return the EE distance to the goal per tick and counters."""
-    settings = dataclasses.replace(MPPISettings.defaults(), num_particles=200)
-    collision = dataclasses.replace(CollisionSettings.defaults(), self_collision_model='none',
-                                    scene_collision_mode='off')
-    planner = Planner(settings, collision, robot)
+    settings = updated(MPPISettings.defaults(), {
+        'num_particles': 200, 'cost.self_collision.model': 'none',
+        'cost.scene_collision.mode': 'off'}, start_up=True)
+    planner = Planner(settings, CollisionSettings.defaults(), robot)
     planner.controller.set_goal(goal['position'], goal['orientation'])
     cell = SimulatedCell.from_files(robot)
     cell.latency = latency

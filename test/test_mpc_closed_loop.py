@@ -1,7 +1,5 @@
 """Closed-loop behaviour of the MPPI core in the kinematic harness (no ROS, no MuJoCo)."""
 
-import dataclasses
-
 import numpy as np
 import pytest
 from storm_ros.bag.reaching_metrics import goal_errors, overshoot
@@ -10,6 +8,7 @@ from storm_ros.mpc.harness import KinematicHarness
 from storm_ros.mpc.mppi_controller import MPPIController
 from storm_ros.mpc.mppi_settings import MPPISettings
 from storm_ros.robot.transforms import quat_xyzw_to_matrix
+from storm_ros.settings import updated
 
 GOALS = load_yaml('config/reaching_goals.yaml')['goals']
 POSITION_TOLERANCE = 1e-3  # m
@@ -61,8 +60,9 @@ def test_tool_axis_constraint_keeps_the_tool_vertical(robot):
     # Only the tool z axis counts, at 2.5x the default orientation weight. Much
     # higher (measured: 300) and the linear-norm cone of the tilt term pins the
     # arm, as every sample tilts a little.
-    settings = dataclasses.replace(MPPISettings.defaults(), pose_orientation_weight=50.0,
-                                   orientation_axis_weights=[0.0, 0.0, 1.0])
+    settings = updated(MPPISettings.defaults(), {'cost.pose.orientation_weight': 50.0,
+                                                 'cost.pose.orientation_axis_weights':
+                                                 [0.0, 0.0, 1.0]})
     controller = MPPIController(robot, settings)
     harness = KinematicHarness(controller, robot.ready)
     start, down = robot.ee_pose(robot.ready)
@@ -112,9 +112,9 @@ def test_stop_cost_prevents_overshoot_at_a_short_horizon(robot):
     # switching it off changes little (docs/results.md). The first three goals keep the
     # suite short; on all six the medians were 3.2 mm with it and 20.8 mm without.
     goals = OVERSHOOT_GOALS[:3]
-    paper = dataclasses.replace(MPPISettings.defaults(), **PAPER_SHORT_HORIZON)
+    paper = updated(MPPISettings.defaults(), PAPER_SHORT_HORIZON)
     with_stop = np.median(overshoots(robot, paper, goals))
-    without_stop = np.median(overshoots(robot, dataclasses.replace(paper, stop_weight=0.0),
+    without_stop = np.median(overshoots(robot, updated(paper, {'cost.stop.weight': 0.0}),
                                         goals))
     assert without_stop > 3 * with_stop, (
         f'median overshoot without the stop cost {without_stop * 1e3:.2f} mm, with it '

@@ -1,12 +1,10 @@
 """Cost terms of the MPPI core against hand-computed values."""
 
-import dataclasses
-
 import numpy as np
 import pytest
 from storm_ros.mpc.costs.joint_limits import joint_limit_cost, soft_bounds
 from storm_ros.mpc.costs.manipulability import manipulability, manipulability_cost
-from storm_ros.mpc.costs.pose import PoseCost
+from storm_ros.mpc.costs.pose import PoseCost, PoseSettings
 from storm_ros.mpc.costs.stop import stop_cost
 from storm_ros.mpc.mppi_settings import MPPISettings
 from storm_ros.mpc.schedule import time_steps, time_to_end
@@ -27,17 +25,15 @@ def rot_z(angle):
 
 
 @pytest.fixture
-def pose_cost():
+def pose_cost(robot):
     """Return the Eq 1 cost of poses (B, 12) from alpha_p (two weights), alpha1, alpha2, a norm."""
-    cost = PoseCost('cpu', torch.float64)
+    cost = PoseCost(MPPISettings.defaults().cost.pose, robot.kinematics(dtype=torch.float64))
     cost.set_goal([0.5, 0.0, 0.3], rot_z(0.3))
-    defaults = MPPISettings.defaults()
 
     def evaluate(poses, position, orientation, orientation_axes, position_axes, norm):
-        return cost(poses, dataclasses.replace(
-            defaults, pose_position_weight=position, pose_orientation_weight=orientation,
-            orientation_axis_weights=orientation_axes, position_axis_weights=position_axes,
-            pose_norm=norm))
+        cost.settings = PoseSettings(position, orientation, position_axes, orientation_axes,
+                                     norm)
+        return cost.pose_cost(poses)
     return evaluate
 
 

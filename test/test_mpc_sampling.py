@@ -108,10 +108,10 @@ def test_shift_follows_time_on_the_non_uniform_schedule():
     assert half[0, 0].item() == pytest.approx(0.5 * (sequence[0, 0] + sequence[1, 0]).item())
 
 
-@pytest.mark.parametrize('change', [{'pose_position_weight': -1.0}, {'num_particles': 0},
-                                    {'horizon': 1}, {'stop_weight': -5.0},
+@pytest.mark.parametrize('change', [{'cost.pose.position_weight': -1.0}, {'num_particles': 0},
+                                    {'horizon': 1}, {'cost.stop.weight': -5.0},
                                     {'temperature': 0.0}, {'sampler': 'sobol'},
-                                    {'position_axis_weights': [1.0, 1.0]},
+                                    {'cost.pose.position_axis_weights': [1.0, 1.0]},
                                     {'num_particles': 5000}, {'braking_delays': []},
                                     {'braking_delays': [-0.1]},
                                     {'braking_acceleration_fraction': 0.0}])

@@ -7,12 +7,11 @@ before every goal (issue 19, item 1: the same trial gave 0.25-1.93 mm in
 different places of runs while the planner carried its warm start over).
 """
 
-import dataclasses
-
 import numpy as np
 from storm_ros.data import load_yaml
 from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.mpc.planner import Planner
+from storm_ros.settings import updated
 from storm_ros.sim.simulated_cell import SimulatedCell
 from storm_ros.tooling.demo import load_goals
 
@@ -24,10 +23,10 @@ HOLD, SECONDS = 0.1, 1.2
 
 
 def make_planner(robot, **settings) -> Planner:
-    mppi = dataclasses.replace(MPPISettings.defaults(), num_particles=100, **settings)
-    collision = dataclasses.replace(CollisionSettings.defaults(), self_collision_model='none',
-                                    scene_collision_mode='off')
-    return Planner(mppi, collision, robot)
+    mppi = updated(MPPISettings.defaults(), {
+        'num_particles': 100, 'cost.self_collision.model': 'none',
+        'cost.scene_collision.mode': 'off', **settings}, start_up=True)
+    return Planner(mppi, CollisionSettings.defaults(), robot)
 
 
 def run_episode(planner, cell, goal, seconds: float) -> list:

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from storm_ros.collision.scene_grid import DistanceGrid, FAR
 from storm_ros.mpc.costs.collision_steps import CheckedRollout
-from storm_ros.mpc.costs.scene_collision import SceneCollisionCost
+from storm_ros.mpc.costs.scene_collision import SceneCollisionCost, SceneCollisionSettings
 from storm_ros.mpc.rollout import integrate
 from storm_ros.mpc.schedule import time_steps
 import torch
@@ -70,11 +70,18 @@ def rollout_at(kinematics, q, steps=3):
                           no_sweep, no_sweep)
 
 
+def scene_cost(kinematics, margin: float, mode: str = 'binary', interpolation: str = 'nearest',
+               **options) -> SceneCollisionCost:
+    """Return the scene term at weight 1, so that it returns the unweighted cost."""
+    return SceneCollisionCost(SceneCollisionSettings(1.0, mode, margin, interpolation),
+                              kinematics, **options)
+
+
 @pytest.mark.parametrize('interpolation', ['nearest', 'trilinear'])
 def test_cost_is_one_only_when_a_sphere_touches_the_scene(robot, kinematics, interpolation):
     rollout = rollout_at(kinematics, robot.ready)
     hand = kinematics.link_poses(torch.tensor(robot.ready[None]), ['panda_hand_tcp'])[1][0, 0]
-    cost = SceneCollisionCost(kinematics, margin=0.02, interpolation=interpolation)
+    cost = scene_cost(kinematics, margin=0.02, interpolation=interpolation)
     assert torch.all(cost(rollout) == 0), 'no grid yet: free'
     obstacle = hand.numpy() + np.array([0.0, 0.0, -0.02])  # 2 cm below the TCP
     cost.set_grid(DistanceGrid.from_points(box_surface(obstacle, [0.04, 0.04, 0.02]),
@@ -89,7 +96,7 @@ def test_cost_is_one_only_when_a_sphere_touches_the_scene(robot, kinematics, int
 def test_continuous_cost_grows_with_penetration(robot, kinematics):
     rollout = rollout_at(kinematics, robot.ready, steps=1)
     hand = kinematics.link_poses(torch.tensor(robot.ready[None]), ['panda_hand_tcp'])[1][0, 0]
-    cost = SceneCollisionCost(kinematics, margin=0.0, mode='continuous')
+    cost = scene_cost(kinematics, margin=0.0, mode='continuous')
     values = []
     for top in (-0.2, 0.005, 0.02):  # plate top relative to the TCP: the fingers sink in
         centre = hand.numpy() + np.array([0.0, 0.0, top - 0.01])
@@ -103,9 +110,9 @@ def test_base_spheres_on_the_table_are_ignored(robot, kinematics):
     rollout = rollout_at(kinematics, robot.ready, steps=1)
     table = box_surface([0.3, 0.0, -0.01], [1.0, 1.0, 0.02], spacing=0.01)
     grid = DistanceGrid.from_points(table, LOWER, UPPER, RESOLUTION)
-    cost = SceneCollisionCost(kinematics, margin=0.02)
+    cost = scene_cost(kinematics, margin=0.02)
     cost.set_grid(grid)
     assert cost(rollout).item() == 0.0
-    every_link = SceneCollisionCost(kinematics, margin=0.02, ignored_links=())
+    every_link = scene_cost(kinematics, margin=0.02, ignored_links=())
     every_link.set_grid(grid)
     assert every_link(rollout).item() == 1.0

@@ -3,7 +3,7 @@ Plots of a cell record (matplotlib, PNG): errors, joints against limits, latency
 
 Vertical grey lines mark the goals. The stop-cost bound drawn with the joint
 velocities is the velocity from which the stop cost's deceleration
-(stop_acceleration_fraction x the acceleration limit) stops the joint within
+(cost.stop.acceleration_fraction x the acceleration limit) stops the joint within
 the horizon: above it, the first step of a rollout is penalised (paper Eq 2).
 """
 
@@ -68,7 +68,7 @@ def plot_joint_positions(record: CellRecord, robot: RobotModel, planner: MPPISet
     """Joint positions against the hard limits (red) and the soft limits (dashed)."""
     fig, axes = _joint_grid(robot)
     limits = robot.limits
-    soft = soft_bounds(limits.lower, limits.upper, planner.joint_limit_margin)
+    soft = soft_bounds(limits.lower, limits.upper, planner.cost.joint_limits.margin)
     for j, ax in enumerate(axes):
         ax.plot(record.state_time, record.position[:, j], lw=1)
         ax.axhline(limits.lower[j], color='r', lw=0.8)
@@ -86,7 +86,7 @@ def plot_joint_velocities(record: CellRecord, robot: RobotModel, planner: MPPISe
     fig, axes = _joint_grid(robot)
     dt = time_steps(planner.horizon, planner.base_dt, planner.uniform_steps, planner.max_dt)
     horizon = float(time_to_end(dt)[0])
-    stop_bound = planner.stop_acceleration_fraction * robot.limits.acceleration * horizon
+    stop_bound = planner.cost.stop.acceleration_fraction * robot.limits.acceleration * horizon
     for j, ax in enumerate(axes):
         ax.plot(record.state_time, np.abs(record.velocity[:, j]), lw=0.6)
         ax.axhline(robot.limits.velocity[j], color='r', lw=0.8)

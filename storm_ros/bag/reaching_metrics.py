@@ -79,7 +79,7 @@ class MetricSettings:
     @classmethod
     def for_planner(cls, planner: MPPISettings, **changes) -> 'MetricSettings':
         """Take the control period and the joint-limit margin from the planner's settings."""
-        return cls(planner.control_period, planner.joint_limit_margin, **changes)
+        return cls(planner.control_period, planner.cost.joint_limits.margin, **changes)
 
 
 @dataclass

@@ -9,11 +9,12 @@ the updated mean's first acceleration, applied from the state the step
 planned from.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 from storm_ros.control.reference import JointCommand
-from storm_ros.mpc.costs.stack import CollisionTerm, CostStack, TERM_NAMES
+from storm_ros.mpc.costs.registry import TERM_NAMES
+from storm_ros.mpc.costs.stack import CostStack
 from storm_ros.mpc.mppi_settings import MPPISettings, SAMPLING, SCHEDULE, SPECIAL_SEQUENCES
 from storm_ros.mpc.rollout import integrate, Rollout
 from storm_ros.mpc.sampling import NoiseSampler
@@ -99,15 +100,13 @@ class MPPIController:
     """MPPI over joint accelerations for a RobotModel, on one torch device."""
 
     def __init__(self, robot: RobotModel, settings: MPPISettings | None = None,
-                 self_collision: CollisionTerm | None = None,
-                 scene_collision: CollisionTerm | None = None,
                  dtype: torch.dtype = torch.float32):
         settings = settings or MPPISettings.defaults()
         self.robot = robot
         self.device = torch.device(settings.device)
         self.dtype = dtype
         self.kinematics = robot.kinematics(self.device, dtype)
-        self.costs = CostStack(self.kinematics, self_collision, scene_collision)
+        self.costs = CostStack(self.kinematics, settings)
         self._acceleration_limit = self._tensor(robot.limits.acceleration)
         self.settings = settings
         self._build(settings)
@@ -133,7 +132,8 @@ class MPPIController:
 
     @settings.setter
     def settings(self, settings: MPPISettings) -> None:
-        self._settings = settings_from_mapping(type(settings), settings.__dict__)
+        self._settings = settings_from_mapping(type(settings), asdict(settings))
+        self.costs.configure(self._settings)
 
     def update_settings(self, settings: MPPISettings) -> None:
         """
@@ -175,7 +175,7 @@ class MPPIController:
             and np.allclose(quaternion_xyzw, self.goal_quaternion))
         self.goal_position = position
         self.goal_quaternion = np.asarray(quaternion_xyzw, float)
-        self.costs.pose.set_goal(position, rotation)
+        self.costs['pose'].set_goal(position, rotation)
         if changed and self.settings.reset_on_new_goal:
             self.reset()
 
@@ -225,17 +225,16 @@ class MPPIController:
 
     def rollout(self, state: RobotState, sequences: torch.Tensor) -> Rollout:
         """Roll out sequences (K, H, n) from ``state``, with the kinematics the costs need."""
-        s = self.settings
         rollout = integrate(self._tensor(state.q), self._tensor(state.qd), sequences, self.dt)
         rollout.kinematics = self.kinematics(
-            rollout.q.reshape(-1, self.robot.dof), jacobian=s.manipulability_weight > 0,
-            spheres=self.costs.needs_spheres(s))
+            rollout.q.reshape(-1, self.robot.dof), jacobian=self.costs.needs_jacobian(),
+            spheres=self.costs.needs_spheres())
         return rollout
 
     def evaluate(self, state: RobotState, sequences: torch.Tensor):
         """Roll out sequences (K, H, n) from ``state``; return (rollout, cost (K, H), terms)."""
         rollout = self.rollout(state, sequences)
-        cost, terms = self.costs(rollout, self.settings)
+        cost, terms = self.costs(rollout)
         return rollout, cost, terms
 
     @torch.inference_mode()

@@ -1,5 +1,8 @@
 """
-MPPI settings: one flat dataclass, one field per planner ROS parameter.
+MPPI settings: one dataclass, one field per planner ROS parameter.
+
+The cost terms' settings form its section ``cost`` (storm_ros.mpc.costs.registry),
+parameters ``cost.<term>.<field>``.
 
 Values live in config/planner.yaml (``mppi_planner: ros__parameters``);
 ``MPPISettings.defaults()`` reads them. Fields marked read-only size buffers
@@ -8,6 +11,7 @@ and cannot change while running; everything else may change between steps.
 
 from dataclasses import dataclass
 
+from storm_ros.mpc.costs.registry import CostSettings
 from storm_ros.settings import load_settings, setting
 
 PLANNER_FILE = 'config/planner.yaml'
@@ -80,32 +84,8 @@ class MPPISettings:
                                        'command, on some joint, starts a new episode: the '
                                        'planner starts over and holds the pose until the '
                                        'next goal (rad)', 0.0, 10.0)
-    # Cost weights (paper Eq 7) and cost-term parameters.
-    pose_position_weight: float = setting('alpha_p position weight of the pose cost', 0.0, 1e6)
-    pose_orientation_weight: float = setting('alpha_p orientation weight of the pose cost',
-                                             0.0, 1e6)
-    position_axis_weights: list[float] = setting('alpha2: position error weight per goal '
-                                                 'axis x, y, z', 0.0, 1e6)
-    orientation_axis_weights: list[float] = setting('alpha1: orientation error weight per '
-                                                    'goal axis x, y, z', 0.0, 1e6)
-    pose_norm: str = setting('pose cost norm: squared (Eq 1), linear (released STORM) or '
-                             'axis_angle (linear in the angles of the tool axes)',
-                             choices=('squared', 'linear', 'axis_angle'))
-    stop_weight: float = setting('alpha_s weight of the stop cost', 0.0, 1e6)
-    stop_acceleration_fraction: float = setting('fraction of the acceleration limits assumed '
-                                                'for stopping', 0.01, 1.0)
-    velocity_weight: float = setting('alpha_v weight of the joint-velocity damping (not in '
-                                     'paper Eq 7; 0 reproduces it)', 0.0, 1e6)
-    joint_limit_weight: float = setting('alpha_j weight of the joint-limit cost', 0.0, 1e6)
-    joint_limit_margin: float = setting('k_jl: soft limits shrink the range by this share '
-                                        'at each end (the cost is 1 at the hard limit)',
-                                        0.01, 0.45)
-    manipulability_weight: float = setting('alpha_m weight of the manipulability cost',
-                                           0.0, 1e6)
-    manipulability_threshold: float = setting('k_m: manipulability below which it is '
-                                              'penalised', 0.0, 1.0)
-    collision_weight: float = setting('alpha_c weight of the self and scene collision costs',
-                                      0.0, 1e7)
+    # Cost terms (paper Eq 7), parameters cost.<term>.<field>, and their checked steps.
+    cost: CostSettings
     collision_first_steps: int = setting('the collision costs check each of the first steps '
                                          'of the horizon', 0, 200)
     collision_step_stride: int = setting('after them every stride-th step and the last, with '
@@ -118,14 +98,6 @@ class MPPISettings:
     balance_scene_file: str = setting('scene file whose tray (held by the hand) the balance '
                                       'task models (absolute, or relative to the package '
                                       'share)', read_only=True)
-    ball_weight: float = setting('balance: weight of the predicted ball distance from the tray '
-                                 'centre (per m)', 0.0, 1e6)
-    tray_tilt_limit: float = setting('balance: tray tilt (angle of its normal from vertical) '
-                                     'beyond which the tilt cost applies (rad)', 0.001, 1.5)
-    tray_tilt_weight: float = setting('balance: weight of the tray tilt past tray_tilt_limit '
-                                      '(per rad)', 0.0, 1e7)
-    ball_timeout: float = setting('balance: a ball estimate older than this pauses the ball '
-                                  'cost (s)', 0.001, 10.0)
     device: str = setting('torch device of the rollouts: cpu, cuda, cuda:N', read_only=True)
 
     def check(self) -> None:
@@ -144,9 +116,6 @@ class MPPISettings:
             raise ValueError('max_dt must be >= base_dt')
         if self.min_noise_std > self.noise_std:
             raise ValueError('min_noise_std must be <= noise_std')
-        for name in ('position_axis_weights', 'orientation_axis_weights'):
-            if len(getattr(self, name)) != 3:
-                raise ValueError(f'{name} needs 3 values')
         if len(self.comb_coefficients) != 3:
             raise ValueError('comb_coefficients needs 3 values (b0, b1, b2)')
 
@@ -158,22 +127,8 @@ class MPPISettings:
 
 @dataclass(frozen=True)
 class CollisionSettings:
-    """Self-collision (Eq 5) and scene-collision (Eq 6) terms of the planner."""
+    """How the planner builds its collision terms: kernels and the scene grid."""
 
-    self_collision_model: str = setting('self-collision model', read_only=True,
-                                        choices=('analytic', 'learned', 'pruned', 'none'))
-    self_collision_fallback: bool = setting('use the analytic model if the learned weights '
-                                            'or the pruned pairs cannot be loaded',
-                                            read_only=True)
-    self_collision_margin: float = setting('self-collision cost starts this far before '
-                                           'contact (m); it is 1 at contact', 0.001, 0.2)
-    scene_collision_mode: str = setting('scene-collision cost: binary (paper), continuous '
-                                        'penetration, or off',
-                                        choices=('binary', 'continuous', 'off'))
-    scene_collision_margin: float = setting('scene-collision cost starts this far before '
-                                            'contact (m)', 0.0, 0.2)
-    scene_collision_interpolation: str = setting('distance-grid lookup',
-                                                 choices=('nearest', 'trilinear'))
     compile_kernels: bool = setting('run the pruned self-collision pairs and the nearest '
                                     'scene lookup through torch.compile (a few seconds at '
                                     'start-up, cached on disk; eager if it fails)',

@@ -2,13 +2,14 @@
 The planner the MPPI worker process runs: controller + collision terms + hold + ball.
 
 ``Planner.step`` plans from a joint state; with no goal yet it holds the
-current end-effector pose. Collision terms come from CollisionSettings: the
-self-collision model (storm_ros.collision) and the scene distance grid. For
-the balance task the tray comes from ``balance_scene_file``; each step moves
+current end-effector pose. The self-collision term gets the model its
+settings name (storm_ros.collision), the scene term each new distance grid;
+CollisionSettings say whether their kernels are compiled. The balance terms
+get the tray of ``balance_scene_file``; each step moves
 the latest ball estimate (base frame) on to the state's stamp at constant
 velocity and expresses it in the tray frame of the state, the start of the
 ball rollouts (storm_ros.mpc.costs.ball); an estimate older than
-``ball_timeout`` pauses the ball term.
+``cost.ball.timeout`` pauses the ball term.
 
 Delay compensation (released STORM's ``predict_next_state``): asked to plan
 for ``delay`` s after the state's stamp (0 included), the step starts from
@@ -27,9 +28,6 @@ import numpy as np
 from storm_ros.collision.factory import make_self_collision
 from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.control.reference import followed, integrate_followed
-from storm_ros.mpc.costs.ball import BallCost
-from storm_ros.mpc.costs.scene_collision import SceneCollisionCost
-from storm_ros.mpc.costs.self_collision import SelfCollisionTerm
 from storm_ros.mpc.mppi_controller import MPPIController, Plan, RobotState
 from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.robot.model import RobotModel
@@ -40,32 +38,28 @@ SENT_PLANS = 128
 
 
 class Planner:
-    """MPPIController with the collision terms of CollisionSettings."""
+    """MPPIController with its self-collision model, scene grid, tray and ball."""
 
     def __init__(self, settings: MPPISettings, collision: CollisionSettings,
                  robot: RobotModel | None = None, logger=None):
         self.robot = robot or RobotModel.load()
-        self.collision = collision
         self.controller = MPPIController(self.robot, settings)
-        kinematics = self.controller.kinematics
-        if collision.self_collision_model != 'none':
-            self.controller.costs.self_collision = SelfCollisionTerm(make_self_collision(
-                collision.self_collision_model, self.robot, kinematics.device,
-                kinematics.dtype, collision.self_collision_margin,
-                fallback_to_analytic=collision.self_collision_fallback, logger=logger,
-                compile_kernel=collision.compile_kernels))
-        self.scene = SceneCollisionCost(kinematics, collision.scene_collision_margin,
-                                        collision.scene_collision_mode,
-                                        collision.scene_collision_interpolation,
-                                        compile_kernel=collision.compile_kernels,
-                                        logger=logger)
+        costs, kinematics = self.controller.costs, self.controller.kinematics
+        self_settings = settings.cost.self_collision
+        if self_settings.model != 'none':
+            costs['self_collision'].model = make_self_collision(
+                self_settings.model, self.robot, kinematics.device, kinematics.dtype,
+                self_settings.margin, fallback_to_analytic=self_settings.fallback,
+                logger=logger, compile_kernel=collision.compile_kernels)
+        if collision.compile_kernels:
+            costs['scene_collision'].compile_kernel(logger)
         self._warm_up_kernels()
-        self._apply_collision(collision)
         tray = Scene.load(settings.balance_scene_file).tray
         if tray is None and settings.task == 'balance':
             raise ValueError(f'task balance: {settings.balance_scene_file} has no tray')
         if tray is not None:
-            self.controller.costs.ball = BallCost(tray, kinematics.device, kinematics.dtype)
+            costs['tray_tilt'].set_tray(tray)
+            costs['ball'].set_tray(tray)
         self.ball = None
         self.sent = deque(maxlen=SENT_PLANS)  # recent plans as JointCommands, oldest first
         self.holding = True  # no goal since the start or the last restart: hold the pose
@@ -73,38 +67,22 @@ class Planner:
 
     def _warm_up_kernels(self) -> None:
         """Compile the collision kernels now, not in the first plans (no-op when eager)."""
-        self_term = self.controller.costs.self_collision
-        if self_term is not None:
-            self_term.model.warm_up()
-        self.scene.warm_up()
+        costs = self.controller.costs
+        if costs['self_collision'].model is not None:
+            costs['self_collision'].model.warm_up()
+        costs['scene_collision'].warm_up()
 
-    def _apply_collision(self, collision: CollisionSettings) -> None:
-        self.collision = collision
-        self_term = self.controller.costs.self_collision
-        if self_term is not None:
-            self_term.model.margin = collision.self_collision_margin
-        self.scene.margin = collision.scene_collision_margin
-        self.scene.mode = collision.scene_collision_mode
-        self.scene.interpolation = collision.scene_collision_interpolation
-        active = collision.scene_collision_mode != 'off' and self.scene.grid is not None
-        self.controller.costs.scene_collision = self.scene if active else None
-
-    def update(self, settings: MPPISettings | None = None,
-               collision: CollisionSettings | None = None) -> None:
+    def update(self, settings: MPPISettings) -> None:
         """Apply new settings between steps (the optimiser keeps its state)."""
-        if settings is not None:
-            if settings.task == 'balance' and self.controller.costs.ball is None:
-                raise ValueError(f'task balance: {settings.balance_scene_file} has no tray')
-            self.controller.update_settings(settings)
-        if collision is not None:
-            self._apply_collision(collision)
+        if settings.task == 'balance' and self.controller.costs['ball'].tray is None:
+            raise ValueError(f'task balance: {settings.balance_scene_file} has no tray')
+        self.controller.update_settings(settings)
 
     def set_scene(self, distances: np.ndarray, lower, resolution: float,
                   occupied: int) -> None:
         """Use a new scene distance grid (see storm_ros.collision.scene_grid)."""
-        self.scene.set_grid(DistanceGrid(distances, np.asarray(lower, float), resolution,
-                                         occupied))
-        self._apply_collision(self.collision)
+        self.controller.costs['scene_collision'].set_grid(
+            DistanceGrid(distances, np.asarray(lower, float), resolution, occupied))
 
     def set_ball(self, stamp: float, position, velocity) -> None:
         """Use a ball estimate at ``stamp`` (s): position (3,) m, velocity (3,) m/s, base."""
@@ -112,11 +90,11 @@ class Planner:
 
     def _start_ball(self, stamp: float, q) -> None:
         """Set the ball rollouts' start: the estimate at ``stamp`` in the tray frame at q."""
-        ball = self.controller.costs.ball
-        if self.ball is None or ball is None:
+        ball = self.controller.costs['ball']
+        if self.ball is None or ball.tray is None:
             return
         measured_at, position, velocity = self.ball
-        if abs(stamp - measured_at) > self.controller.settings.ball_timeout:
+        if abs(stamp - measured_at) > ball.settings.timeout:
             ball.clear()
             return
         rotation, origin = ball.tray.pose(*self.robot.ee_frame(q))

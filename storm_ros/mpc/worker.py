@@ -8,7 +8,7 @@ arrays cross through one shared-memory block: the scene distance grid one way,
 the planned trajectory and rollouts the other. Nothing large is pickled per step.
 """
 
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass, fields
 import multiprocessing
 from multiprocessing import shared_memory
 import threading
@@ -110,7 +110,7 @@ class PlannerWorker:
     """
     Handle to the planner process, used from the node's process.
 
-    settings: MPPISettings; collision: CollisionSettings. Call ``start()``,
+    settings: MPPISettings; collision: CollisionSettings (read at start-up). Call ``start()``,
     then ``set_goal``/``request``; ``receive(timeout)`` returns a PlanOutput, an
     error string, or None. ``request`` and ``receive`` may run on different
     threads (the node's executor and its plan receiver).
@@ -126,8 +126,7 @@ class PlannerWorker:
         self._pipe, child = context.Pipe()
         self.process = context.Process(
             target=_worker_main, name='mppi_worker', daemon=True,
-            args=(child, self.shared.memory.name, self.layout, type(settings), asdict(settings),
-                  type(collision), asdict(collision), threads))
+            args=(child, self.shared.memory.name, self.layout, settings, collision, threads))
         self._seq = 0
         self.settings_version = 0
         self.busy_with = None
@@ -172,13 +171,12 @@ class PlannerWorker:
         self._send(('ball', float(stamp), [float(v) for v in position],
                     [float(v) for v in velocity]))
 
-    def update_settings(self, settings=None, collision=None) -> int:
-        """Send new settings, applied before the worker's next step; return their version."""
+    def update_settings(self, settings) -> int:
+        """Send new MPPISettings, applied before the worker's next step; return their version."""
         with self._lock:
             self.settings_version += 1
             version = self.settings_version
-        self._send(('settings', version, None if settings is None else asdict(settings),
-                    None if collision is None else asdict(collision)))
+        self._send(('settings', version, settings))
         return version
 
     def set_scene(self, grid) -> None:
@@ -243,8 +241,7 @@ class PlannerWorker:
         self.shared.close(unlink=True)
 
 
-def _worker_main(pipe, memory_name, layout, settings_cls, settings_values, collision_cls,
-                 collision_values, threads) -> None:
+def _worker_main(pipe, memory_name, layout, settings, collision, threads) -> None:
     """Child process: build the controller, then serve messages until 'stop'."""
     shared = SharedArrays(layout, memory_name)
     try:
@@ -252,7 +249,7 @@ def _worker_main(pipe, memory_name, layout, settings_cls, settings_values, colli
         from storm_ros.runtime import configure_torch
 
         configure_torch(threads or None)
-        planner = Planner(settings_cls(**settings_values), collision_cls(**collision_values))
+        planner = Planner(settings, collision)
     except Exception:  # report any start-up failure to the node instead of dying silently
         pipe.send(('failed', traceback.format_exc()))
         shared.close()
@@ -267,7 +264,7 @@ def _worker_main(pipe, memory_name, layout, settings_cls, settings_values, colli
             if kind == 'stop':
                 break
             try:
-                reply = _handle(planner, shared, message, settings_cls, collision_cls, version)
+                reply = _handle(planner, shared, message, version)
             except Exception as exc:  # keep serving: the node logs it and keeps its last plan
                 reply = ('error', f'{type(exc).__name__}: {exc}')
             if reply is not None:
@@ -278,7 +275,7 @@ def _worker_main(pipe, memory_name, layout, settings_cls, settings_values, colli
         shared.close()
 
 
-def _handle(planner, shared, message, settings_cls, collision_cls, version):
+def _handle(planner, shared, message, version):
     kind = message[0]
     if kind == 'goal':
         planner.set_goal(message[1], message[2])
@@ -290,9 +287,8 @@ def _handle(planner, shared, message, settings_cls, collision_cls, version):
         planner.restart()
         return None
     if kind == 'settings':
-        _, version[0], settings, collision = message
-        planner.update(settings_cls(**settings) if settings else None,
-                       collision_cls(**collision) if collision else None)
+        _, version[0], settings = message
+        planner.update(settings)
         return None
     if kind == 'scene':
         header = shared['grid_header']

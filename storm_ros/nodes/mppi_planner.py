@@ -138,8 +138,7 @@ class MPPIPlannerNode(Node):
                                           on_change=self._on_mppi_settings)
         self.mppi = SettingsParameters(self, MPPISettings.defaults(),
                                        on_change=self._on_mppi_settings)
-        self.collision = SettingsParameters(self, CollisionSettings.defaults(),
-                                            on_change=self._on_collision_settings)
+        self.collision = SettingsParameters(self, CollisionSettings.defaults())
         self._shoulder = LinkPose(self.robot.tree, self.options.current.shoulder_link)(
             np.zeros(self.robot.dof))[1]
 
@@ -245,10 +244,7 @@ class MPPIPlannerNode(Node):
             self._ticks.period = settings.control_period
         self.governor.configure(self.options.current.min_particles, settings.num_particles,
                                 settings.control_period)
-        self._accepted(self.worker.update_settings(settings=self._worker_settings()))
-
-    def _on_collision_settings(self, settings: CollisionSettings) -> None:
-        self._accepted(self.worker.update_settings(collision=settings))
+        self._accepted(self.worker.update_settings(self._worker_settings()))
 
     def _accepted(self, version: int) -> None:
         """Note the stamp of the latest state (s) when settings ``version`` was accepted."""
@@ -426,7 +422,7 @@ class MPPIPlannerNode(Node):
             if plan.seq <= self._discard_through:
                 return
         if self.options.current.adaptive_particles and self.governor.update(plan.compute_time):
-            self.worker.update_settings(settings=self._worker_settings())
+            self.worker.update_settings(self._worker_settings())
         if plan.restarted:
             self.reporter.count('new episodes')
             self.reporter.log('new episode', 'joint state more than restart_threshold from the '
@@ -543,7 +539,7 @@ class MPPIPlannerNode(Node):
             values['settings_version'] = str(version)
             values['settings_accepted_at'] = f'{accepted.get(version, 0.0):.3f}'
             values['settings_applied_at'] = f'{applied.get(version, 0.0):.3f}'
-        values['pose_position_weight'] = str(self.mppi.current.pose_position_weight)
+        values['cost.pose.position_weight'] = str(self.mppi.current.cost.pose.position_weight)
         delay = 'off' if self._delay is None else f'{1e3 * self._delay:.1f}'
         values[status_keys.START_DELAY] = delay
         values[status_keys.PARTICLES_IN_USE] = str(self._worker_settings().num_particles)

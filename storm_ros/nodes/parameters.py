@@ -7,7 +7,8 @@ from rcl_interfaces.msg import (
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from storm_ros.settings import field_type, settings_from_mapping, updated
+from storm_ros.settings import (
+    field_type, leaf_fields, leaf_values, nested, settings_from_mapping, updated)
 
 _ROS_TYPES = {
     (bool, False): Parameter.Type.BOOL, (int, False): Parameter.Type.INTEGER,
@@ -53,21 +54,26 @@ class SettingsParameters:
         self._node = node
         self._prefix = prefix
         self._cls = type(defaults)
-        self._fields = {prefix + f.name: f for f in dataclasses.fields(self._cls)}
+        # ROS parameter name -> dotted settings name (storm_ros.settings.leaf_fields).
+        self._names = {}
         self.on_change = on_change
         self.validate = validate
+        defaults_by_name = leaf_values(defaults)
         values = {}
-        for name, field in self._fields.items():
-            default = getattr(defaults, field.name)
-            param = node.declare_parameter(name, default, descriptor(self._cls, field, name))
-            values[field.name] = param.value
-        self.current = settings_from_mapping(self._cls, values, f'{node.get_name()} parameters')
+        for name, owner, field in leaf_fields(self._cls):
+            parameter = prefix + name
+            self._names[parameter] = name
+            param = node.declare_parameter(parameter, defaults_by_name[name],
+                                           descriptor(owner, field, parameter))
+            values[name] = param.value
+        self.current = settings_from_mapping(self._cls, nested(values),
+                                             f'{node.get_name()} parameters')
         if validate is not None:
             validate(self.current)
         node.add_on_set_parameters_callback(self._on_set)
 
     def _on_set(self, params: list[Parameter]) -> SetParametersResult:
-        changes = {self._fields[p.name].name: p.value for p in params if p.name in self._fields}
+        changes = {self._names[p.name]: p.value for p in params if p.name in self._names}
         if not changes:
             return SetParametersResult(successful=True)
         try:

@@ -9,12 +9,11 @@ test_parameter_docs.py fails when the README is out of date.
 """
 
 import argparse
-import dataclasses
 import importlib
 from pathlib import Path
 import re
 
-from storm_ros.settings import field_type, parameter_file_values
+from storm_ros.settings import field_type, leaf_fields, parameter_file_values
 
 CAMERA = ('storm_ros.camera_settings:CameraSettings', 'camera.', 'config/camera.yaml', '/**')
 
@@ -69,9 +68,9 @@ def parameter_table(node: str) -> str:
     for class_path, prefix, file, section in NODES[node]:
         cls = _load_class(class_path)
         values = parameter_file_values(file, section)
-        for field in dataclasses.fields(cls):
+        for name, owner, field in leaf_fields(cls, prefix):
             meta = field.metadata
-            base, is_list = field_type(cls, field)
+            base, is_list = field_type(owner, field)
             kind = f'{base.__name__}[]' if is_list else base.__name__
             if meta['choices']:
                 bounds = ', '.join(meta['choices'])
@@ -80,8 +79,7 @@ def parameter_table(node: str) -> str:
             else:
                 bounds = ''
             description = meta['description'] + (' (read-only)' if meta['read_only'] else '')
-            rows.append(f'| `{prefix}{field.name}` | {kind} | '
-                        f'{_format(values.get(prefix + field.name))} | {bounds} | '
+            rows.append(f'| `{name}` | {kind} | {_format(values.get(name))} | {bounds} | '
                         f'{description} |')
     return '\n'.join(rows)
 

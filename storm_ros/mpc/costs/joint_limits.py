@@ -13,7 +13,20 @@ squared violation in radians, this term before, cost a joint 0.1 rad into its
 band 0.01 of the weight, and weight 1000 hardly kept joints out of the band.
 """
 
+from dataclasses import dataclass
+
+from storm_ros.mpc.costs.term import CostTerm
+from storm_ros.settings import setting
 import torch
+
+
+@dataclass(frozen=True)
+class JointLimitSettings:
+    """Weight and soft band of the joint-limit cost (parameters cost.joint_limits.*)."""
+
+    weight: float = setting('alpha_j weight of the joint-limit cost', 0.0, 1e6)
+    margin: float = setting('k_jl: soft limits shrink the range by this share at each end '
+                            '(the cost is 1 at the hard limit)', 0.01, 0.45)
 
 
 def soft_bounds(lower, upper, margin: float):
@@ -41,3 +54,22 @@ def joint_limit_cost(q: torch.Tensor, qd: torch.Tensor, lower: torch.Tensor, upp
     """
     return band_violation(q, lower, upper, margin) + band_violation(qd, -velocity, velocity,
                                                                     margin)
+
+
+class JointLimitCost(CostTerm):
+    """Eq 3 at the robot's position and velocity limits."""
+
+    name = 'joint_limits'
+    Settings = JointLimitSettings
+
+    def __init__(self, settings: JointLimitSettings, kinematics):
+        super().__init__(settings, kinematics)
+        limits, tensor = kinematics.model.limits, kinematics.chain.tensor
+        self._lower, self._upper = tensor(limits.lower), tensor(limits.upper)
+        self._velocity = tensor(limits.velocity)
+
+    def __call__(self, rollout) -> torch.Tensor:
+        """Return the weighted joint-limit cost (K, H) of a Rollout."""
+        s = self.settings
+        return s.weight * joint_limit_cost(rollout.q, rollout.qd, self._lower, self._upper,
+                                           self._velocity, s.margin)

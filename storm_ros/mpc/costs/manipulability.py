@@ -13,7 +13,19 @@ products over contiguous rows as well (measured, 6,000 Jacobians, one thread,
 as 6,000 tiny batched matrix products).
 """
 
+from dataclasses import dataclass
+
+from storm_ros.mpc.costs.term import CostTerm
+from storm_ros.settings import setting
 import torch
+
+
+@dataclass(frozen=True)
+class ManipulabilitySettings:
+    """Weight and threshold of the manipulability cost (parameters cost.manipulability.*)."""
+
+    weight: float = setting('alpha_m weight of the manipulability cost', 0.0, 1e6)
+    threshold: float = setting('k_m: manipulability below which it is penalised', 0.0, 1.0)
 
 
 def gram_determinant(jacobian_rows: torch.Tensor) -> torch.Tensor:
@@ -36,3 +48,17 @@ def manipulability(jacobian_rows: torch.Tensor) -> torch.Tensor:
 def manipulability_cost(jacobian_rows: torch.Tensor, threshold: float) -> torch.Tensor:
     """Return max(0, 1 - m / k_m) (B,) for Jacobians (6, n, B)."""
     return torch.relu(1.0 - manipulability(jacobian_rows) / threshold)
+
+
+class ManipulabilityCost(CostTerm):
+    """Eq 4 on the end-effector Jacobians of a rollout."""
+
+    name = 'manipulability'
+    Settings = ManipulabilitySettings
+    needs_jacobian = True
+
+    def __call__(self, rollout) -> torch.Tensor:
+        """Return the weighted manipulability cost (K, H) of a Rollout (with Jacobians)."""
+        s = self.settings
+        rows = rollout.kinematics.jacobian.permute(1, 2, 0)
+        return s.weight * manipulability_cost(rows, s.threshold).view(*rollout.shape)

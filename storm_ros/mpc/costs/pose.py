@@ -21,16 +21,50 @@ the goal's z axis ("keep the tool vertical"); alpha2 weighs position error per
 goal axis (partial-position goals).
 """
 
+from dataclasses import dataclass
+
 import numpy as np
+from storm_ros.mpc.costs.term import CostTerm
+from storm_ros.settings import setting
 import torch
 
+NORMS = ('squared', 'linear', 'axis_angle')
 
-class PoseCost:
+
+@dataclass(frozen=True)
+class PoseSettings:
+    """Weights and norm of the pose cost (parameters cost.pose.*)."""
+
+    position_weight: float = setting('alpha_p position weight (w_d)', 0.0, 1e6)
+    orientation_weight: float = setting('alpha_p orientation weight (w_R)', 0.0, 1e6)
+    position_axis_weights: list[float] = setting('alpha2: position error weight per goal '
+                                                 'axis x, y, z', 0.0, 1e6)
+    orientation_axis_weights: list[float] = setting('alpha1: orientation error weight per '
+                                                    'goal axis x, y, z', 0.0, 1e6)
+    norm: str = setting('squared (Eq 1), linear (released STORM) or axis_angle (linear in '
+                        'the angles of the tool axes)', choices=NORMS)
+
+    def check(self) -> None:
+        """Raise ValueError unless both axis weights have 3 values."""
+        for name in ('position_axis_weights', 'orientation_axis_weights'):
+            if len(getattr(self, name)) != 3:
+                raise ValueError(f'cost.pose.{name} needs 3 values')
+
+
+class PoseCost(CostTerm):
     """Eq 1 on end-effector poses (B, 12) = [row-major R, p], base frame."""
 
-    def __init__(self, device, dtype):
-        self.device, self.dtype = device, dtype
+    name = 'pose'
+    Settings = PoseSettings
+
+    def __init__(self, settings: PoseSettings, kinematics):
+        super().__init__(settings, kinematics)
         self.goal_rotation = None
+
+    @property
+    def active(self) -> bool:
+        """Return True: the goal is what the planner optimises for."""
+        return True
 
     def set_goal(self, position, rotation) -> None:
         """Set the goal: position (3,) m and rotation matrix (3, 3), base frame."""
@@ -71,17 +105,15 @@ class PoseCost:
                                      device=self.device) @ position_error.square()
         return c_position, c_rotation
 
-    def __call__(self, ee_pose12: torch.Tensor, settings) -> torch.Tensor:
-        """
-        Return the pose cost (B,) of end-effector poses (B, 12).
-
-        settings: an MPPISettings, read for alpha_p (pose_position_weight,
-        pose_orientation_weight), alpha2 (position_axis_weights), alpha1
-        (orientation_axis_weights) and the norm (pose_norm).
-        """
-        s = settings
+    def pose_cost(self, ee_pose12: torch.Tensor) -> torch.Tensor:
+        """Return the weighted pose cost (B,) of end-effector poses (B, 12)."""
+        s = self.settings
         c_position, c_rotation = self.errors(ee_pose12, s.orientation_axis_weights,
-                                             s.position_axis_weights, s.pose_norm == 'axis_angle')
-        if s.pose_norm in ('linear', 'axis_angle'):
+                                             s.position_axis_weights, s.norm == 'axis_angle')
+        if s.norm in ('linear', 'axis_angle'):
             c_position, c_rotation = c_position.sqrt(), c_rotation.sqrt()
-        return s.pose_position_weight * c_position + s.pose_orientation_weight * c_rotation
+        return s.position_weight * c_position + s.orientation_weight * c_rotation
+
+    def __call__(self, rollout) -> torch.Tensor:
+        """Return the pose cost (K, H) of a Rollout's end-effector poses."""
+        return self.pose_cost(rollout.kinematics.ee_pose12).view(*rollout.shape)

@@ -12,36 +12,63 @@ in the margin) or interpolate trilinearly (continuous, about 4x the cost;
 ``scripts/bench scene`` measures both).
 """
 
+from dataclasses import dataclass
+
 import numpy as np
 from storm_ros.collision.scene_grid import DistanceGrid, FAR, nearest_voxel_distance
+from storm_ros.mpc.costs.term import CostTerm
 from storm_ros.runtime import CompiledKernel, WARM_UP_BATCHES
+from storm_ros.settings import setting
 import torch
 
+IGNORED_LINKS = ('panda_link0',)
+"""Links whose spheres are not checked: the fixed base stands on the table."""
 
-class SceneCollisionCost:
+
+@dataclass(frozen=True)
+class SceneCollisionSettings:
+    """Weight, form and margin of the scene-collision cost (parameters cost.scene_collision.*)."""
+
+    weight: float = setting('alpha_c weight of the scene-collision cost', 0.0, 1e7)
+    mode: str = setting('binary (paper), continuous penetration, or off',
+                        choices=('binary', 'continuous', 'off'))
+    margin: float = setting('the cost starts this far before contact (m)', 0.0, 0.2)
+    interpolation: str = setting('distance-grid lookup', choices=('nearest', 'trilinear'))
+
+
+class SceneCollisionCost(CostTerm):
     """
-    The scene-collision cost term of the MPPI cost stack.
+    The scene-collision cost term of the MPPI cost stack; inactive until a grid is set.
 
     ``__call__(checked)`` reads the sphere centres (B, S, 3) of the checked
     steps of a rollout and their swept margins and returns (K, C). Spheres of
-    ``ignored_links`` (the fixed base, which stands on the table) are not
-    checked.
+    ``ignored_links`` are not checked.
     """
 
-    def __init__(self, kinematics, margin: float, mode: str = 'binary',
-                 interpolation: str = 'nearest', ignored_links=('panda_link0',),
-                 compile_kernel: bool = False, logger=None):
+    name = 'scene_collision'
+    Settings = SceneCollisionSettings
+    checks_steps = True
+
+    def __init__(self, settings: SceneCollisionSettings, kinematics,
+                 ignored_links=IGNORED_LINKS):
+        super().__init__(settings, kinematics)
         ignored = [link in ignored_links for link in kinematics.model.spheres.link]
-        self.device, self.dtype = kinematics.device, kinematics.dtype
         # An ignored sphere gets radius -FAR: it never penetrates, and no gather
         # of the checked spheres is needed per query.
         self._radius = torch.where(torch.as_tensor(ignored, device=self.device),
                                    -FAR, kinematics.sphere_radius)
-        self.margin = margin
-        self.mode = mode
-        self.interpolation = interpolation
         self.grid = None
-        self._nearest_kernel = CompiledKernel(nearest_voxel_distance, compile_kernel, logger)
+        self._nearest_kernel = CompiledKernel(nearest_voxel_distance, False)
+
+    @property
+    def active(self) -> bool:
+        """Whether a grid is set, the mode is not off and the weight is > 0."""
+        s = self.settings
+        return self.grid is not None and s.mode != 'off' and s.weight > 0
+
+    def compile_kernel(self, logger=None) -> None:
+        """Run the nearest lookup through torch.compile (storm_ros.runtime.CompiledKernel)."""
+        self._nearest_kernel = CompiledKernel(nearest_voxel_distance, True, logger)
 
     def warm_up(self) -> None:
         """Compile the nearest lookup now (two batch sizes), if compiling."""
@@ -81,7 +108,7 @@ class SceneCollisionCost:
         """Look up the grid at sphere centres (B, S, 3) m; return distances (B, S) m."""
         if self.grid is None:
             return torch.full(centers.shape[:-1], FAR, dtype=self.dtype, device=self.device)
-        if self.interpolation == 'nearest':
+        if self.settings.interpolation == 'nearest':
             return self._nearest(centers)
         zero = torch.zeros_like(self._last_index)
         cell = (centers - self._origin) / self.grid.resolution  # padded voxel-centre units
@@ -112,14 +139,14 @@ class SceneCollisionCost:
 
     def penetration(self, centers: torch.Tensor) -> torch.Tensor:
         """Return r + margin - distance (B, S) per sphere, m (> 0: collision; ignored < 0)."""
-        return self._radius + self.margin - self.distance(centers)
+        return self._radius + self.settings.margin - self.distance(centers)
 
     def __call__(self, checked) -> torch.Tensor:
-        """Return the cost (K, C) of the checked steps of a rollout (a CheckedRollout)."""
+        """Return the weighted cost (K, C) of the checked steps of a rollout (a CheckedRollout)."""
         k, h = checked.shape
         depth = self.penetration(checked.kinematics.sphere_centers) + checked.sphere_inflation
-        if self.mode == 'binary':  # a max, not any() of a comparison: 8x faster here
+        if self.settings.mode == 'binary':  # a max, not any() of a comparison: 8x faster here
             cost = (depth.amax(-1) > 0).to(self.dtype)
         else:
             cost = torch.relu(depth).sum(-1)
-        return cost.view(k, h)
+        return self.settings.weight * cost.view(k, h)

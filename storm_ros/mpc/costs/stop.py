@@ -8,7 +8,20 @@ The seed prints the inequality inverted; the text ("any state that exceeds this
 velocity is penalized") is the intent implemented here.
 """
 
+from dataclasses import dataclass
+
+from storm_ros.mpc.costs.term import CostTerm
+from storm_ros.settings import setting
 import torch
+
+
+@dataclass(frozen=True)
+class StopSettings:
+    """Weight of the stop cost and the deceleration it assumes (parameters cost.stop.*)."""
+
+    weight: float = setting('alpha_s weight of the stop cost', 0.0, 1e6)
+    acceleration_fraction: float = setting('fraction of the acceleration limits assumed '
+                                           'for stopping', 0.01, 1.0)
 
 
 def stop_cost(qd: torch.Tensor, time_left: torch.Tensor,
@@ -21,3 +34,20 @@ def stop_cost(qd: torch.Tensor, time_left: torch.Tensor,
     """
     limit = time_left[:, None] * max_acceleration[None, :]
     return torch.relu(qd.abs() - limit).square().sum(-1)
+
+
+class StopCost(CostTerm):
+    """Eq 2 at the robot's acceleration limits."""
+
+    name = 'stop'
+    Settings = StopSettings
+
+    def __init__(self, settings: StopSettings, kinematics):
+        super().__init__(settings, kinematics)
+        self._acceleration = kinematics.chain.tensor(kinematics.model.limits.acceleration)
+
+    def __call__(self, rollout) -> torch.Tensor:
+        """Return the weighted stop cost (K, H) of a Rollout."""
+        s = self.settings
+        return s.weight * stop_cost(rollout.qd, rollout.time_left,
+                                    s.acceleration_fraction * self._acceleration)

@@ -11,9 +11,27 @@ adds no steady-state bias: at the goal, zero velocity is also the optimum of
 the other terms.
 """
 
+from dataclasses import dataclass
+
+from storm_ros.mpc.costs.term import CostTerm
+from storm_ros.settings import setting
 import torch
 
 
-def velocity_cost(qd: torch.Tensor) -> torch.Tensor:
-    """Return sum_j qd^2 (K, H) of velocities qd (K, H, n) rad/s."""
-    return qd.square().sum(-1)
+@dataclass(frozen=True)
+class VelocitySettings:
+    """Weight of the joint-velocity damping (parameters cost.velocity.*)."""
+
+    weight: float = setting('alpha_v weight of the joint-velocity damping (not in paper '
+                            'Eq 7; 0 reproduces it)', 0.0, 1e6)
+
+
+class VelocityCost(CostTerm):
+    """sum_j qd_j^2 at every step."""
+
+    name = 'velocity'
+    Settings = VelocitySettings
+
+    def __call__(self, rollout) -> torch.Tensor:
+        """Return the weighted cost sum_j qd^2 (K, H) of a Rollout's velocities (rad/s)."""
+        return self.settings.weight * rollout.qd.square().sum(-1)

@@ -59,9 +59,9 @@ def pytorch_mppi_solver(controller: MPPIController, particles: int):
         q, qd = state[:, None, :dof], state[:, None, dof:]
         step = Rollout(q, qd, u[:, None], dt[t:t + 1], time_left[t:t + 1])
         step.kinematics = controller.kinematics(state[:, :dof].contiguous(),
-                                                jacobian=settings.manipulability_weight > 0,
+                                                jacobian=controller.costs.needs_jacobian(),
                                                 spheres=False)
-        cost, _ = controller.costs(step, settings)
+        cost, _ = controller.costs(step)
         return cost[:, 0] * settings.discount ** t
 
     sigma = torch.eye(dof, dtype=controller.dtype) * settings.noise_std ** 2
@@ -95,10 +95,10 @@ def breakdown(controller: MPPIController, state: RobotState, step: Timing,
         parts = {'sampling': lambda: controller._sample(qd0),
                  'rollout': lambda: controller.rollout(state, sequences)}
         costs = controller.costs
-        if costs.self_collision is not None or costs.scene_collision is not None:
+        if any(term.checks_steps for term in costs.active()):
             parts['collision steps'] = lambda: costs.collision_steps(
                 rollout, s.collision_first_steps, s.collision_step_stride)
-        parts.update(costs.deferred(rollout, s))
+        parts.update(costs.deferred(rollout))
         times = {name: measure(call, repeats).median_ms for name, call in parts.items()}
     times['rest'] = step.median_ms - sum(times.values())
     return times
@@ -107,9 +107,9 @@ def breakdown(controller: MPPIController, state: RobotState, step: Timing,
 def run_full_stack(args, robot: RobotModel, defaults: MPPISettings,
                    state: RobotState) -> None:
     """Print the full stack's iteration time and its parts at each thread count."""
-    collision = CollisionSettings.defaults()
-    print(f'full stack: self-collision {collision.self_collision_model}, scene '
-          f'{collision.scene_collision_mode} on the default scene, collision steps: first '
+    cost = defaults.cost
+    print(f'full stack: self-collision {cost.self_collision.model}, scene '
+          f'{cost.scene_collision.mode} on the default scene, collision steps: first '
           f'{defaults.collision_first_steps}, then every {defaults.collision_step_stride}')
     for threads in args.threads:
         torch.set_num_threads(threads)

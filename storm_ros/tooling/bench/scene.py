@@ -1,9 +1,11 @@
 """Scene collision: distance-grid build time and sphere queries, nearest vs trilinear."""
 
+import dataclasses
+
 import numpy as np
 from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.mpc.costs.scene_collision import SceneCollisionCost
-from storm_ros.mpc.mppi_settings import CollisionSettings
+from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.robot.model import RobotModel
 from storm_ros.runtime import configure_torch
 from storm_ros.tooling.bench.timing import machine, measure, ratio
@@ -30,6 +32,7 @@ def scene_points(spacing: float = 0.01) -> np.ndarray:
 def run(args) -> None:
     configure_torch()
     settings = CollisionSettings.defaults()
+    scene_settings = MPPISettings.defaults().cost.scene_collision
     robot = RobotModel.load()
     kinematics = robot.kinematics()
     points = scene_points()
@@ -48,8 +51,8 @@ def run(args) -> None:
     centres = kinematics(q, jacobian=False).sphere_centers
     timings = {}
     for interpolation in ('nearest', 'trilinear'):
-        cost = SceneCollisionCost(kinematics, settings.scene_collision_margin,
-                                  interpolation=interpolation)
+        cost = SceneCollisionCost(dataclasses.replace(scene_settings, interpolation=interpolation),
+                                  kinematics)
         cost.set_grid(grid)
         timings[interpolation] = measure(lambda: cost.penetration(centres), args.repeats)
         spheres = cost.penetration(centres[:1]).shape[1]
