@@ -102,9 +102,8 @@ def _coerce(cls, field, value, name: str):
     return out if is_list else out[0]
 
 
-def check_field(cls, field: dataclasses.Field, value, name: str | None = None):
+def check_field(cls, field: dataclasses.Field, value, name: str):
     """Coerce and range-check one value; raise ValueError naming the setting (``name``)."""
-    name = name or field.name
     value = _coerce(cls, field, value, name)
     meta = field.metadata
     items = value if isinstance(value, list) else [value]

@@ -52,7 +52,6 @@ class SettingsParameters:
 
     def __init__(self, node: Node, defaults, prefix: str = '', on_change=None, validate=None):
         self._node = node
-        self._prefix = prefix
         self._cls = type(defaults)
         # ROS parameter name -> dotted settings name (storm_ros.settings.leaf_fields).
         self._names = {}
