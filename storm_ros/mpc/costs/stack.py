@@ -17,6 +17,7 @@ from typing import Callable
 from storm_ros.mpc.costs.collision_steps import CollisionSteps
 from storm_ros.mpc.costs.registry import TERMS
 from storm_ros.mpc.costs.term import CostTerm
+from storm_ros.mpc.mppi_settings import MPPISettings
 from storm_ros.mpc.rollout import Rollout
 from storm_ros.robot.model import RobotKinematics
 import torch
@@ -31,7 +32,7 @@ class CostStack:
     ``stack[name]`` is the term ``name``, e.g. to set a goal or a grid.
     """
 
-    def __init__(self, kinematics: RobotKinematics, settings):
+    def __init__(self, kinematics: RobotKinematics, settings: MPPISettings):
         self.kinematics = kinematics
         self.terms: dict[str, CostTerm] = {
             term.name: term(getattr(settings.cost, term.name), kinematics) for term in TERMS}
@@ -41,7 +42,7 @@ class CostStack:
     def __getitem__(self, name: str) -> CostTerm:
         return self.terms[name]
 
-    def configure(self, settings) -> None:
+    def configure(self, settings: MPPISettings) -> None:
         """Use the cost settings of an MPPISettings from the next call."""
         for name, term in self.terms.items():
             term.settings = getattr(settings.cost, name)
