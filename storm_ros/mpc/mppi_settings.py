@@ -12,6 +12,7 @@ and cannot change while running; everything else may change between steps.
 from dataclasses import dataclass
 
 from storm_ros.mpc.costs.registry import CostSettings
+from storm_ros.mpc.costs.term import TASKS
 from storm_ros.settings import load_settings, setting
 
 PLANNER_FILE = 'config/planner.yaml'
@@ -94,7 +95,7 @@ class MPPISettings:
     # Task (reach: the pose goal only; balance: paper section 4.1).
     task: str = setting('reach: the pose goal; balance: also keep the ball on the hand-held '
                         'tray at its centre (the pose goal then holds the tray)',
-                        choices=('reach', 'balance'))
+                        choices=TASKS)
     balance_scene_file: str = setting('scene file whose tray (held by the hand) the balance '
                                       'task models (absolute, or relative to the package '
                                       'share)', read_only=True)
