@@ -59,12 +59,15 @@ class CostStack:
         """Whether the rollout's kinematics should hold the end-effector Jacobians."""
         return any(term.needs_jacobian for term in self.active())
 
+    def checks_steps(self) -> bool:
+        """Whether an active term sees the checked steps (a collision term)."""
+        return any(term.checks_steps for term in self.active())
+
     def needs_spheres(self) -> bool:
         """Whether the rollout's kinematics should hold the sphere centres of every step."""
         checked, _ = self.collision_steps.layout(self.horizon, self.first_steps,
                                                  self.step_stride)
-        every_step = len(checked) == self.horizon
-        return every_step and any(term.checks_steps for term in self.active())
+        return len(checked) == self.horizon and self.checks_steps()
 
     def __call__(self, rollout: Rollout):
         """Return the total cost (K, H) and the weighted terms {name: (K, H)}."""
@@ -81,7 +84,7 @@ class CostStack:
         """
         active = self.active()
         calls = {}
-        if any(term.checks_steps for term in active):
+        if self.checks_steps():
             checked, owner = self.collision_steps(rollout, self.first_steps, self.step_stride)
         for term in active:
             if term.checks_steps:

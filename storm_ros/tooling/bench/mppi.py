@@ -95,7 +95,7 @@ def breakdown(controller: MPPIController, state: RobotState, step: Timing,
         parts = {'sampling': lambda: controller._sample(qd0),
                  'rollout': lambda: controller.rollout(state, sequences)}
         costs = controller.costs
-        if any(term.checks_steps for term in costs.active()):
+        if costs.checks_steps():
             parts['collision steps'] = lambda: costs.collision_steps(
                 rollout, s.collision_first_steps, s.collision_step_stride)
         parts.update(costs.deferred(rollout))
