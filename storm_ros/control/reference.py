@@ -77,8 +77,10 @@ class JointCommand:
 
 def newest_due(commands, t: float) -> int | None:
     """Return the index of the newest of ``commands`` (in order accepted) due at t (s), or None."""
-    due = [i for i, c in enumerate(commands) if c.start <= t + 1e-9]
-    return due[-1] if due else None
+    for i in range(len(commands) - 1, -1, -1):  # newest first: usually one of the last two
+        if commands[i].start <= t + 1e-9:
+            return i
+    return None
 
 
 def followed(commands, t: float) -> JointCommand:

@@ -244,8 +244,9 @@ class MPPIController:
             raise RuntimeError('set_goal() before step()')
         s = self.settings
         if self._last_time is not None and t > self._last_time:
-            self.mean = shift_in_time(self.mean, self.dt64, t - self._last_time)
-            self.best = shift_in_time(self.best, self.dt64, t - self._last_time)
+            both = shift_in_time(torch.stack([self.mean, self.best]), self.dt64,
+                                 t - self._last_time)
+            self.mean, self.best = both[0], both[1]
         self._last_time = t
 
         sequences = self._sample(self._tensor(state.qd))

@@ -4,9 +4,9 @@ The planner the MPPI worker process runs: controller + collision terms + hold + 
 ``Planner.step`` plans from a joint state; with no goal yet it holds the
 current end-effector pose. The self-collision term gets the model its
 settings name (storm_ros.collision), the scene term each new distance grid;
-CollisionSettings say whether their kernels are compiled. The balance terms
-get the tray of ``balance_scene_file``; each step moves
-the latest ball estimate (base frame) on to the state's stamp at constant
+CollisionSettings say whether the cost terms' kernels are compiled. The
+balance terms get the tray of ``balance_scene_file``; each step moves the
+latest ball estimate (base frame) on to the state's stamp at constant
 velocity and expresses it in the tray frame of the state, the start of the
 ball rollouts (storm_ros.mpc.costs.ball); an estimate older than
 ``cost.ball.timeout`` pauses the ball term.
@@ -52,8 +52,8 @@ class Planner:
                 self_settings.margin, fallback_to_analytic=self_settings.fallback,
                 logger=logger, compile_kernel=collision.compile_kernels)
         if collision.compile_kernels:
-            costs['scene_collision'].compile_kernel(logger)
-        self._warm_up_kernels()
+            costs.compile_kernels(logger)
+        costs.warm_up()
         tray = Scene.load(settings.balance_scene_file).tray
         if tray is None and settings.task == 'balance':
             raise ValueError(f'task balance: {settings.balance_scene_file} has no tray')
@@ -64,13 +64,6 @@ class Planner:
         self.sent = deque(maxlen=SENT_PLANS)  # recent plans as JointCommands, oldest first
         self.holding = True  # no goal since the start or the last restart: hold the pose
         self._new_goal = None  # (position, quaternion) of a goal given since the last step
-
-    def _warm_up_kernels(self) -> None:
-        """Compile the collision kernels now, not in the first plans (no-op when eager)."""
-        costs = self.controller.costs
-        if costs['self_collision'].model is not None:
-            costs['self_collision'].model.warm_up()
-        costs['scene_collision'].warm_up()
 
     def update(self, settings: MPPISettings) -> None:
         """Apply new settings between steps (the optimiser keeps its state)."""

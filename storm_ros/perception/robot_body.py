@@ -159,8 +159,7 @@ class RobotBody:
     def pose(self, q) -> BodyPose:
         """Return sphere centres and surface points at joint positions q (n,) rad."""
         frames = self._chain.frames(torch.as_tensor(np.asarray(q, float)[None]))
-        pose12 = torch.cat(frames.pose12, dim=1).t().numpy()  # (F, 12), one row per frame
-        rotations, positions = pose12[:, :9].reshape(-1, 3, 3), pose12[:, 9:]
+        rotations, positions = (part[:, 0].numpy() for part in frames.matrices())
         return BodyPose(self._centers(rotations, positions), self._surface(rotations, positions))
 
 

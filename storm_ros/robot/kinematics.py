@@ -1,18 +1,27 @@
 """
 Batched forward kinematics and geometric Jacobian in torch.
 
-A pose is stored as a 12-vector, ``pose12 = [R00 R01 R02 R10 R11 R12 R20 R21 R22
-px py pz]`` (row-major rotation, then position; base frame, m). Composing a pose
-with a constant transform on the right is linear in that vector, so every
-constant part of the kinematics is one small matrix product of a (B, 12) batch.
-A revolute joint is
+A frame pose is stored by its columns, batch last: ``pose`` (4, 3, B) holds
+the x, y and z axes and the origin of the frame, each a (3, B) vector in the
+base frame (m), so ``pose[c, i, b]`` is element (i, c) of the top 3x4 of the
+homogeneous transform T. Composing with a constant transform X on the right,
+T' = T X, mixes columns only:
+
+    pose(T X).view(4, 3B) = X^T @ pose(T).view(4, 3B),
+
+one (4, 4) @ (4, 3B) product for the whole batch. A revolute joint is
 
     child = parent * A * Rz(q) * Q^T,    Rz(q) = cos q * Cz + sin q * Sz + Kz
 
 (A = joint origin * Q, Q turns the joint axis onto z), which makes one joint
-one (B, 12) @ (12, 42) product plus two fused multiply-adds: no small batched
-matrix multiplications, which are slow on CPUs. Fixed links are constant
+one (12, 4) @ (4, 3B) product plus two fused multiply-adds: no small batched
+matrix multiplications, which are slow on CPUs, and a quarter of the work of
+a product on 12-vectors of rotation and position. Fixed links are constant
 offsets of their moving frame (see urdf_tree).
+
+``pose12 = [R00 R01 R02 R10 R11 R12 R20 R21 R22 px py pz]`` (row-major
+rotation, then position) is the format of single link poses handed to the
+costs.
 
 Every function takes joint positions ``q`` (B, n) rad in the tree's joint order.
 """
@@ -26,33 +35,28 @@ import torch
 
 warm_up_thread_pool()  # before any kinematics runs: see warm_up_thread_pool
 
-POSE12_IDENTITY = np.array([1.0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0])
+IDENTITY_POSE = np.eye(4)[:, :3]
+"""The pose (4, 3) of the base frame itself: axes e_x, e_y, e_z, origin 0."""
 
 
-def compose_map(rotation: np.ndarray, translation: np.ndarray, keep_position: bool = True):
+def homogeneous(matrix: np.ndarray, translation: np.ndarray, corner: float = 1.0) -> np.ndarray:
     """
-    (12, 12) matrix W with pose12(T * X) = pose12(T) @ W for X = (rotation, translation).
+    4x4 matrix [[matrix, translation], [0, corner]].
 
-    ``rotation`` may be any 3x3 matrix (the pieces Cz, Sz, Kz of Rz(q) are not
-    rotations). With keep_position False the parent position is dropped
-    (used for the cos/sin parts, so the position is counted once).
+    ``matrix`` may be any 3x3 matrix (the pieces Cz, Sz, Kz of Rz(q) are not
+    rotations); corner 0 drops the parent origin (the cos/sin parts of a
+    joint, so the origin is counted once).
     """
-    w = np.zeros((12, 12))
-    for i in range(3):
-        w[3 * i:3 * i + 3, 3 * i:3 * i + 3] = rotation
-        w[3 * i:3 * i + 3, 9 + i] = translation
-        w[9 + i, 9 + i] = float(keep_position)
-    return w
+    x = np.zeros((4, 4))
+    x[:3, :3] = matrix
+    x[:3, 3] = translation
+    x[3, 3] = corner
+    return x
 
 
-def points_map(points: np.ndarray) -> np.ndarray:
-    """(12, 3P) matrix W with (pose12(T) @ W).view(P, 3) = points (P, 3) mapped by T."""
-    w = np.zeros((12, 3 * len(points)))
-    for s, point in enumerate(points):
-        for i in range(3):
-            w[3 * i:3 * i + 3, 3 * s + i] = point
-            w[9 + i, 3 * s + i] = 1.0
-    return w
+def pose12_rows(pose: torch.Tensor) -> torch.Tensor:
+    """Return poses (4, 3, B) as pose12 rows (12, B): row-major rotation, then position."""
+    return torch.cat([pose[:3].transpose(0, 1).reshape(9, -1), pose[3]])
 
 
 def pose12_to_matrix(pose12: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
@@ -76,40 +80,41 @@ _SIN_Z = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
 _ONE_Z = np.diag([0.0, 0.0, 1.0])
 
 
-def joint_map(origin: np.ndarray, axis: np.ndarray, revolute: bool) -> np.ndarray:
+def joint_rows(origin: np.ndarray, axis: np.ndarray, revolute: bool) -> np.ndarray:
     """
-    (12, 42) map of a parent pose to [cos part, sin part, constant part, axis, joint origin].
+    (12, 4) map of a parent pose to [cos part (3), sin part (3), constant part (4), axis, origin].
 
-    child pose12 = const + cos(q) * cos_part + sin(q) * sin_part for a revolute
-    joint; const + q * cos_part (a pure translation along the axis) for a
-    prismatic one. axis (3) is the world joint axis; joint origin (3) a point on it.
+    With y = rows @ parent, both (4, 3B) views: the child pose is the constant
+    part y[6:10] with cos(q) y[0:3] + sin(q) y[3:6] added to its axes
+    (revolute), or q y[10] added to its origin (prismatic: a translation along
+    the axis). y[10] is the world joint axis, y[11] a point on it (the joint
+    origin), both (3, B) in the base frame.
     """
     turn = _frame_turning_z_onto(axis)
-    to_joint = compose_map(origin[:3, :3] @ turn, origin[:3, 3])
+    to_joint = homogeneous(origin[:3, :3] @ turn, origin[:3, 3])
     if revolute:
-        parts = [compose_map(_COS_Z @ turn.T, np.zeros(3), keep_position=False),
-                 compose_map(_SIN_Z @ turn.T, np.zeros(3), keep_position=False),
-                 compose_map(_ONE_Z @ turn.T, np.zeros(3))]
+        cos = (to_joint @ homogeneous(_COS_Z @ turn.T, np.zeros(3), 0.0)).T[:3]
+        sin = (to_joint @ homogeneous(_SIN_Z @ turn.T, np.zeros(3), 0.0)).T[:3]
+        constant = (to_joint @ homogeneous(_ONE_Z @ turn.T, np.zeros(3))).T
     else:
-        slide = np.zeros((12, 12))
-        slide[[2, 5, 8], [9, 10, 11]] = 1.0  # position += R * e_z * q
-        parts = [slide, np.zeros((12, 12)), compose_map(turn.T, np.zeros(3))]
-    maps = [to_joint @ part for part in parts]
-    return np.concatenate(maps + [to_joint[:, [2, 5, 8]], to_joint[:, 9:12]], axis=1)
+        cos = sin = np.zeros((3, 4))
+        constant = (to_joint @ homogeneous(turn.T, np.zeros(3))).T
+    return np.concatenate([cos, sin, constant, to_joint.T[2:4]])
 
 
 @dataclass
 class FramePoses:
     """
-    Moving-frame poses of a batch, stored component-major (batch last, contiguous).
+    Moving-frame poses of a batch, stored by columns, batch last (contiguous).
 
-    pose12: list of F tensors (12, B) (frame 0 = root); axis: (3, n, B) world
-    joint axes; joint_origin: (3, n, B) points on the joint axes (base frame, m).
-    Batch-last storage keeps every elementwise operation on contiguous rows of
-    length B, which is what makes CPU evaluation fast.
+    pose: list of F tensors (4, 3, B) (frame 0 = root; see the module
+    docstring); axis: (3, n, B) world joint axes; joint_origin: (3, n, B)
+    points on the joint axes (base frame, m). Batch-last storage keeps every
+    elementwise operation on contiguous rows of length B, which is what makes
+    CPU evaluation fast.
     """
 
-    pose12: list[torch.Tensor]
+    pose: list[torch.Tensor]
     axis: torch.Tensor | None
     joint_origin: torch.Tensor | None
 
@@ -117,10 +122,15 @@ class FramePoses:
         """
         Return the poses of the configurations ``index`` (B',) of the batch, in that order.
 
-        Only pose12 is selected (enough for points on links); axis and
+        Only the poses are selected (enough for points on links); axis and
         joint_origin, which only Jacobians read, are None.
         """
-        return FramePoses([pose.index_select(1, index) for pose in self.pose12], None, None)
+        return FramePoses([pose.index_select(2, index) for pose in self.pose], None, None)
+
+    def matrices(self) -> tuple[torch.Tensor, torch.Tensor]:
+        """Return every frame's rotation (F, B, 3, 3) and position (F, B, 3), as views."""
+        stacked = torch.stack(self.pose)
+        return stacked[:, :3].permute(0, 3, 2, 1), stacked[:, 3].permute(0, 2, 1)
 
 
 class Kinematics:
@@ -133,11 +143,11 @@ class Kinematics:
         self.dtype = dtype
         self._parent = [joint.parent_frame for joint in tree.joints]
         self._revolute = [joint.kind == 'revolute' for joint in tree.joints]
-        maps = [joint_map(j.origin, j.axis, rev) for j, rev in zip(tree.joints, self._revolute)]
-        self._map_t = [self.tensor(m.T) for m in maps]
+        rows = [joint_rows(j.origin, j.axis, rev) for j, rev in zip(tree.joints, self._revolute)]
+        self._rows = [self.tensor(r) for r in rows]
         # Joints on the root frame: their parent pose is the identity, so the map is constant.
-        self._root_value = [self.tensor(POSE12_IDENTITY @ m)[:, None] for m in maps]
-        self._identity = self.tensor(POSE12_IDENTITY)[:, None]
+        self._root_value = [self.tensor(r @ IDENTITY_POSE)[..., None] for r in rows]
+        self._identity = self.tensor(IDENTITY_POSE)[..., None]
 
     def tensor(self, array) -> torch.Tensor:
         return torch.as_tensor(np.asarray(array), dtype=self.dtype, device=self.device)
@@ -151,20 +161,24 @@ class Kinematics:
         batch = q.shape[0]
         q_rows = q.t().contiguous()
         cos, sin = torch.cos(q_rows), torch.sin(q_rows)
-        poses = [self._identity.expand(12, batch)]
+        poses = [self._identity.expand(4, 3, batch)]
         axis = torch.empty(3, self.dof, batch, dtype=self.dtype, device=self.device)
         origin = torch.empty_like(axis)
         for i in range(self.dof):
             parent = self._parent[i]
-            y = self._root_value[i] if parent == 0 else self._map_t[i] @ poses[parent]
-            if self._revolute[i]:
-                pose = torch.addcmul(y[24:36], y[0:12], cos[i])
-                pose.addcmul_(y[12:24], sin[i])
+            if parent == 0:
+                y = self._root_value[i]
+                pose = y[6:10].expand(4, 3, batch).clone()
             else:
-                pose = torch.addcmul(y[24:36], y[0:12], q_rows[i])
+                y = (self._rows[i] @ poses[parent].view(4, -1)).view(12, 3, batch)
+                pose = y[6:10]
+            if self._revolute[i]:
+                pose[:3].addcmul_(y[0:3], cos[i]).addcmul_(y[3:6], sin[i])
+            else:
+                pose[3].addcmul_(y[10], q_rows[i])
             poses.append(pose)
-            axis[:, i] = y[36:39]
-            origin[:, i] = y[39:42]
+            axis[:, i] = y[10]
+            origin[:, i] = y[11]
         return FramePoses(poses, axis, origin)
 
 
@@ -183,24 +197,28 @@ class LinkPose:
         self._frame = tree.link_frame[link]
         on_path = tree.frame_ancestors(self._frame)
         self._joints = [(i, joint.parent_frame, joint.kind == 'revolute',
-                         joint_map(joint.origin, joint.axis, joint.kind == 'revolute').T)
+                         joint_rows(joint.origin, joint.axis, joint.kind == 'revolute'))
                         for i, joint in enumerate(tree.joints) if i + 1 in on_path]
         offset = tree.link_offset[link]
-        self._offset_t = compose_map(offset[:3, :3], offset[:3, 3]).T
+        self._offset_t = homogeneous(offset[:3, :3], offset[:3, 3]).T
 
     def __call__(self, q) -> tuple[np.ndarray, np.ndarray]:
         """Return the link's rotation (3, 3) and position (3,) m, base frame, at q (n,) rad."""
-        poses = {0: POSE12_IDENTITY}
-        for i, parent, revolute, map_t in self._joints:
-            y = map_t @ poses[parent]
-            poses[i + 1] = (y[24:36] + y[0:12] * np.cos(q[i]) + y[12:24] * np.sin(q[i])
-                            if revolute else y[24:36] + y[0:12] * q[i])
+        poses = {0: IDENTITY_POSE}
+        for i, parent, revolute, rows in self._joints:
+            y = rows @ poses[parent]
+            pose = y[6:10]
+            if revolute:
+                pose[:3] += np.cos(q[i]) * y[0:3] + np.sin(q[i]) * y[3:6]
+            else:
+                pose[3] += q[i] * y[10]
+            poses[i + 1] = pose
         pose = self._offset_t @ poses[self._frame]
-        return pose[:9].reshape(3, 3), pose[9:]
+        return pose[:3].T, pose[3]
 
 
 class LinkPoses:
-    """Poses (pose12) of chosen links, from FramePoses and constant offsets."""
+    """Poses of chosen links, from FramePoses and constant offsets."""
 
     def __init__(self, kinematics: Kinematics, links: list[str]):
         tree = kinematics.tree
@@ -209,17 +227,18 @@ class LinkPoses:
             raise KeyError(f'links {unknown} are not in URDF {tree.path}')
         self.links = list(links)
         self._frame = [tree.link_frame[link] for link in links]
-        self._map_t = []
+        self._offset_t = []
         for link in links:
             offset = tree.link_offset[link]
             identity = np.allclose(offset, np.eye(4))
-            self._map_t.append(None if identity else
-                               kinematics.tensor(compose_map(offset[:3, :3], offset[:3, 3]).T))
+            self._offset_t.append(None if identity else kinematics.tensor(
+                homogeneous(offset[:3, :3], offset[:3, 3]).T))
 
     def rows(self, frames: FramePoses) -> list[torch.Tensor]:
-        """Link poses as a list of L component-major tensors (12, B)."""
-        return [frames.pose12[f] if m is None else m @ frames.pose12[f]
-                for f, m in zip(self._frame, self._map_t)]
+        """Link poses as a list of L pose12 tensors (12, B), one column per configuration."""
+        return [pose12_rows(frames.pose[f] if m is None else
+                            (m @ frames.pose[f].reshape(4, -1)).view(4, 3, -1))
+                for f, m in zip(self._frame, self._offset_t)]
 
     def __call__(self, frames: FramePoses) -> torch.Tensor:
         """Link poses (B, L, 12), a batch-first view."""
@@ -241,17 +260,25 @@ class PointsOnLinks:
         frame = np.array([tree.link_frame[link] for link in links], dtype=int)
         if np.any(np.diff(frame) < 0):
             raise ValueError('points must be grouped by moving frame, root to tip')
-        local = np.array([tree.link_offset[link][:3, :3] @ point + tree.link_offset[link][:3, 3]
-                          for link, point in zip(links, points)]).reshape(-1, 3)
-        self._groups = [(int(f), kinematics.tensor(points_map(local[frame == f]).T))
-                        for f in np.unique(frame)]
+        local = np.array([tree.link_offset[link] @ np.append(point, 1.0)
+                          for link, point in zip(links, points)]).reshape(-1, 4)
+        self._groups = []
+        for f in np.unique(frame):
+            rows = np.flatnonzero(frame == f)
+            self._groups.append((int(f), slice(rows[0], rows[-1] + 1),
+                                 kinematics.tensor(local[rows])))
         self.count = len(points)
+        self._kinematics = kinematics
 
     def rows(self, frames: FramePoses) -> torch.Tensor:
-        """Base-frame points, component-major (P, 3, B)."""
-        parts = [m @ frames.pose12[f] for f, m in self._groups]
-        flat = parts[0] if len(parts) == 1 else torch.cat(parts, dim=0)
-        return flat.view(self.count, 3, -1)
+        """Base-frame points, component-major (P, 3, B): pose columns times (point, 1)."""
+        batch = frames.pose[0].shape[-1]
+        kinematics = self._kinematics
+        out = torch.empty(self.count, 3 * batch, dtype=kinematics.dtype,
+                          device=kinematics.device)
+        for f, rows, local in self._groups:
+            torch.mm(local, frames.pose[f].reshape(4, -1), out=out[rows])
+        return out.view(self.count, 3, batch)
 
     def __call__(self, frames: FramePoses) -> torch.Tensor:
         """Base-frame points (B, P, 3), a batch-first view."""

@@ -10,12 +10,15 @@ contiguous axis: on a CPU this is several times faster than batched 6 x 6
 matrix products and torch.linalg.det. The Gram matrix is formed by elementwise
 products over contiguous rows as well (measured, 6,000 Jacobians, one thread,
 2-core AMD EPYC: 0.4 ms against 2.7 ms for the equivalent einsum, which runs
-as 6,000 tiny batched matrix products).
+as 6,000 tiny batched matrix products). Compiled (CollisionSettings.compile_kernels),
+inductor fuses the Gram matrix and the elimination into one loop: 0.53 against
+1.35 ms at 6,000 Jacobians.
 """
 
 from dataclasses import dataclass
 
 from storm_ros.mpc.costs.term import CostTerm
+from storm_ros.runtime import CompiledKernel, WARM_UP_BATCHES
 from storm_ros.settings import setting
 import torch
 
@@ -45,9 +48,10 @@ def manipulability(jacobian_rows: torch.Tensor) -> torch.Tensor:
     return gram_determinant(jacobian_rows).clamp(min=0).sqrt()
 
 
-def manipulability_cost(jacobian_rows: torch.Tensor, threshold: float) -> torch.Tensor:
-    """Return max(0, 1 - m / k_m) (B,) for Jacobians (6, n, B)."""
-    return torch.relu(1.0 - manipulability(jacobian_rows) / threshold)
+def manipulability_cost(jacobian_rows: torch.Tensor, threshold: float,
+                        kernel=manipulability) -> torch.Tensor:
+    """Return max(0, 1 - m / k_m) (B,) for Jacobians (6, n, B), m by ``kernel``."""
+    return torch.relu(1.0 - kernel(jacobian_rows) / threshold)
 
 
 class ManipulabilityCost(CostTerm):
@@ -57,8 +61,27 @@ class ManipulabilityCost(CostTerm):
     Settings = ManipulabilitySettings
     needs_jacobian = True
 
+    def __init__(self, settings: ManipulabilitySettings, kinematics):
+        super().__init__(settings, kinematics)
+        self._dof = kinematics.model.dof
+        self._kernel = CompiledKernel(manipulability, False)
+
+    def compile_kernel(self, logger=None) -> None:
+        """Run ``manipulability`` through torch.compile (the threshold stays outside it)."""
+        self._kernel = CompiledKernel(manipulability, True, logger)
+
+    def warm_up(self) -> None:
+        """Compile the kernel now (two batch sizes), if compiling."""
+        if not self._kernel.compiled:
+            return
+        with torch.inference_mode():  # as the MPPI step runs: another grad mode would recompile
+            for batch in WARM_UP_BATCHES:  # Jacobians laid out as the kinematics gives them
+                self._kernel(torch.zeros(6, self._dof, batch, dtype=self.dtype,
+                                         device=self.device))
+
     def __call__(self, rollout) -> torch.Tensor:
         """Return the weighted manipulability cost (K, H) of a Rollout (with Jacobians)."""
         s = self.settings
         rows = rollout.kinematics.jacobian.permute(1, 2, 0)
-        return s.weight * manipulability_cost(rows, s.threshold).view(*rollout.shape)
+        cost = manipulability_cost(rows, s.threshold, self._kernel)
+        return s.weight * cost.view(*rollout.shape)

@@ -53,6 +53,11 @@ class SelfCollisionCost(CostTerm):
         """Whether a model is set and the weight is > 0."""
         return self.model is not None and self.settings.weight > 0
 
+    def warm_up(self) -> None:
+        """Compile the model's kernel now (the factory built it compiled or eager)."""
+        if self.model is not None:
+            self.model.warm_up()
+
     def __call__(self, checked) -> torch.Tensor:
         """Return the weighted cost (K, C) of the checked steps of a rollout (a CheckedRollout)."""
         s = self.settings

@@ -51,6 +51,16 @@ class CostStack:
         self.first_steps = settings.collision_first_steps
         self.step_stride = settings.collision_step_stride
 
+    def compile_kernels(self, logger=None) -> None:
+        """Run every term's kernel through torch.compile (CollisionSettings.compile_kernels)."""
+        for term in self.terms.values():
+            term.compile_kernel(logger)
+
+    def warm_up(self) -> None:
+        """Compile every compiled kernel now, not in the first plans (no-op when eager)."""
+        for term in self.terms.values():
+            term.warm_up()
+
     def active(self) -> list[CostTerm]:
         """Return the terms that add to the cost now, in registry order."""
         return [term for term in self.terms.values() if self.task in term.tasks and term.active]

@@ -23,7 +23,8 @@ class CostTerm:
     kinematics must carry the end-effector Jacobian. ``checks_steps``: the term
     is called with the checked steps of a rollout (a
     storm_ros.mpc.costs.collision_steps.CheckedRollout) and returns (K, C);
-    the stack spreads that over the horizon.
+    the stack spreads that over the horizon. A term with a fused tensor
+    kernel overrides ``compile_kernel`` and ``warm_up``.
     """
 
     name: str
@@ -40,6 +41,12 @@ class CostTerm:
     def active(self) -> bool:
         """Whether the term adds to the cost now."""
         return self.settings.weight > 0
+
+    def compile_kernel(self, logger=None) -> None:
+        """Run the term's tensor kernel through torch.compile (runtime.CompiledKernel), if any."""
+
+    def warm_up(self) -> None:
+        """Compile the term's kernel now rather than in the first plans, if it is compiled."""
 
     def __call__(self, rollout) -> torch.Tensor:
         """Return the weighted cost (K, H) of a Rollout (K, C of a CheckedRollout)."""
