@@ -128,12 +128,12 @@ class MPPISettings:
 
 @dataclass(frozen=True)
 class CollisionSettings:
-    """How the planner builds its cost terms: compiled kernels and the scene grid."""
+    """How the planner builds its collision terms: compiled kernels and the scene grid."""
 
-    compile_kernels: bool = setting('run the pruned self-collision pairs, the nearest scene '
-                                    'lookup and the manipulability through torch.compile (a '
-                                    'few seconds at start-up, cached on disk; eager if it '
-                                    'fails)', read_only=True)
+    compile_kernels: bool = setting('run the pruned self-collision pairs and the nearest '
+                                    'scene lookup through torch.compile (a few seconds at '
+                                    'start-up, cached on disk; eager if it fails)',
+                                    read_only=True)
     scene_grid_resolution: float = setting('voxel size of the scene distance grid (m)',
                                            0.005, 0.2)
     scene_grid_lower: list[float] = setting('minimum corner of the scene grid in '

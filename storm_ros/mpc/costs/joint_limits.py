@@ -39,9 +39,9 @@ def band_violation(x: torch.Tensor, lower: torch.Tensor, upper: torch.Tensor,
                    margin: float) -> torch.Tensor:
     """Return the 2-norm over j of (x (..., n) outside the soft bounds / band_j) as (...)."""
     soft_lower, soft_upper = soft_bounds(lower, upper, margin)
-    band = margin * (upper - lower)
-    return torch.linalg.vector_norm(
-        (torch.relu(soft_lower - x) + torch.relu(x - soft_upper)) / band, dim=-1)
+    middle, half_width = (soft_lower + soft_upper) / 2, (soft_upper - soft_lower) / 2
+    outside = (x - middle).abs_().sub_(half_width).clamp_(min=0.0)  # distance beyond a bound
+    return torch.linalg.vector_norm(outside.div_(margin * (upper - lower)), dim=-1)
 
 
 def joint_limit_cost(q: torch.Tensor, qd: torch.Tensor, lower: torch.Tensor, upper: torch.Tensor,
