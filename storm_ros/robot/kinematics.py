@@ -20,8 +20,8 @@ a product on 12-vectors of rotation and position. Fixed links are constant
 offsets of their moving frame (see urdf_tree).
 
 ``pose12 = [R00 R01 R02 R10 R11 R12 R20 R21 R22 px py pz]`` (row-major
-rotation, then position) is the format of single link poses handed to the
-costs.
+rotation, then position) is the format of the link poses handed to the costs
+(LinkPoses: one (12, 12) product per link from its moving frame).
 
 Every function takes joint positions ``q`` (B, n) rad in the tree's joint order.
 """
@@ -54,9 +54,18 @@ def homogeneous(matrix: np.ndarray, translation: np.ndarray, corner: float = 1.0
     return x
 
 
-def pose12_rows(pose: torch.Tensor) -> torch.Tensor:
-    """Return poses (4, 3, B) as pose12 rows (12, B): row-major rotation, then position."""
-    return torch.cat([pose[:3].transpose(0, 1).reshape(9, -1), pose[3]])
+POSE12_FROM_COLUMNS = [0, 3, 6, 1, 4, 7, 2, 5, 8, 9, 10, 11]
+"""Element k of pose12 is element POSE12_FROM_COLUMNS[k] of a pose (4, 3) flattened."""
+
+
+def pose12_map(offset: np.ndarray) -> np.ndarray:
+    """(12, 12) matrix W with pose12(T * offset) = W @ pose(T).view(12), offset 4x4."""
+    w = np.zeros((12, 12))
+    for k in range(12):
+        column = np.zeros(12)
+        column[k] = 1.0
+        w[:, k] = (offset.T @ column.reshape(4, 3)).reshape(12)[POSE12_FROM_COLUMNS]
+    return w
 
 
 def pose12_to_matrix(pose12: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
@@ -227,18 +236,11 @@ class LinkPoses:
             raise KeyError(f'links {unknown} are not in URDF {tree.path}')
         self.links = list(links)
         self._frame = [tree.link_frame[link] for link in links]
-        self._offset_t = []
-        for link in links:
-            offset = tree.link_offset[link]
-            identity = np.allclose(offset, np.eye(4))
-            self._offset_t.append(None if identity else kinematics.tensor(
-                homogeneous(offset[:3, :3], offset[:3, 3]).T))
+        self._maps = [kinematics.tensor(pose12_map(tree.link_offset[link])) for link in links]
 
     def rows(self, frames: FramePoses) -> list[torch.Tensor]:
         """Link poses as a list of L pose12 tensors (12, B), one column per configuration."""
-        return [pose12_rows(frames.pose[f] if m is None else
-                            (m @ frames.pose[f].reshape(4, -1)).view(4, 3, -1))
-                for f, m in zip(self._frame, self._offset_t)]
+        return [m @ frames.pose[f].reshape(12, -1) for f, m in zip(self._frame, self._maps)]
 
     def __call__(self, frames: FramePoses) -> torch.Tensor:
         """Link poses (B, L, 12), a batch-first view."""
@@ -276,9 +278,13 @@ class PointsOnLinks:
         kinematics = self._kinematics
         out = torch.empty(self.count, 3 * batch, dtype=kinematics.dtype,
                           device=kinematics.device)
+        points = out.view(self.count, 3, batch)
         for f, rows, local in self._groups:
-            torch.mm(local, frames.pose[f].reshape(4, -1), out=out[rows])
-        return out.view(self.count, 3, batch)
+            if f == 0:  # the root frame is the base frame: constant points
+                points[rows] = local[:, :3, None]
+            else:
+                torch.mm(local, frames.pose[f].view(4, -1), out=out[rows])
+        return points
 
     def __call__(self, frames: FramePoses) -> torch.Tensor:
         """Base-frame points (B, P, 3), a batch-first view."""
