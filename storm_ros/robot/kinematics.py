@@ -236,11 +236,14 @@ class LinkPoses:
             raise KeyError(f'links {unknown} are not in URDF {tree.path}')
         self.links = list(links)
         self._frame = [tree.link_frame[link] for link in links]
-        self._maps = [kinematics.tensor(pose12_map(tree.link_offset[link])) for link in links]
+        self._maps = [None if np.allclose(tree.link_offset[link], np.eye(4)) else
+                      kinematics.tensor(pose12_map(tree.link_offset[link])) for link in links]
+        self._order = torch.as_tensor(POSE12_FROM_COLUMNS, device=kinematics.device)
 
     def rows(self, frames: FramePoses) -> list[torch.Tensor]:
         """Link poses as a list of L pose12 tensors (12, B), one column per configuration."""
-        return [m @ frames.pose[f].reshape(12, -1) for f, m in zip(self._frame, self._maps)]
+        return [frames.pose[f].reshape(12, -1).index_select(0, self._order) if m is None
+                else m @ frames.pose[f].reshape(12, -1) for f, m in zip(self._frame, self._maps)]
 
     def __call__(self, frames: FramePoses) -> torch.Tensor:
         """Link poses (B, L, 12), a batch-first view."""
