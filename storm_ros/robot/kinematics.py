@@ -15,13 +15,14 @@ one (4, 4) @ (4, 3B) product for the whole batch. A revolute joint is
 
 (A = joint origin * Q, Q turns the joint axis onto z), which makes one joint
 one (12, 4) @ (4, 3B) product plus two fused multiply-adds: no small batched
-matrix multiplications, which are slow on CPUs, and a quarter of the work of
-a product on 12-vectors of rotation and position. Fixed links are constant
+matrix multiplications, which are slow on CPUs, and under a third of the
+multiply-adds of a product on 12-vectors of rotation and position. Fixed links are constant
 offsets of their moving frame (see urdf_tree).
 
 ``pose12 = [R00 R01 R02 R10 R11 R12 R20 R21 R22 px py pz]`` (row-major
 rotation, then position) is the format of the link poses handed to the costs
-(LinkPoses: one (12, 12) product per link from its moving frame).
+(LinkPoses: the moving frame's pose reordered, or one (12, 12) product for a
+link offset from it).
 
 Every function takes joint positions ``q`` (B, n) rad in the tree's joint order.
 """
@@ -273,14 +274,12 @@ class PointsOnLinks:
             self._groups.append((int(f), slice(rows[0], rows[-1] + 1),
                                  kinematics.tensor(local[rows])))
         self.count = len(points)
-        self._kinematics = kinematics
+        self._dtype, self._device = kinematics.dtype, kinematics.device
 
     def rows(self, frames: FramePoses) -> torch.Tensor:
         """Base-frame points, component-major (P, 3, B): pose columns times (point, 1)."""
         batch = frames.pose[0].shape[-1]
-        kinematics = self._kinematics
-        out = torch.empty(self.count, 3 * batch, dtype=kinematics.dtype,
-                          device=kinematics.device)
+        out = torch.empty(self.count, 3 * batch, dtype=self._dtype, device=self._device)
         points = out.view(self.count, 3, batch)
         for f, rows, local in self._groups:
             if f == 0:  # the root frame is the base frame: constant points
