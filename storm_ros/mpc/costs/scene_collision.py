@@ -137,14 +137,19 @@ class SceneCollisionCost(CostTerm):
         flat = index[..., 0] * self._strides[0] + index[..., 1] * self._strides[1]
         return (flat + index[..., 2]).long()
 
-    def penetration(self, centers: torch.Tensor) -> torch.Tensor:
-        """Return r + margin - distance (B, S) per sphere, m (> 0: collision; ignored < 0)."""
-        return self._radius + self.settings.margin - self.distance(centers)
+    def penetration(self, centers: torch.Tensor, inflation=0.0) -> torch.Tensor:
+        """
+        Return r + margin + inflation - distance (B, S) per sphere, m (> 0: collision).
+
+        inflation: a swept margin (B, S) m, or a scalar (then the sum over the
+        radii is an (S,) sum and the (B, S) result is made in one pass).
+        """
+        return (self._radius + self.settings.margin + inflation) - self.distance(centers)
 
     def __call__(self, checked) -> torch.Tensor:
         """Return the weighted cost (K, C) of the checked steps of a rollout (a CheckedRollout)."""
         k, h = checked.shape
-        depth = self.penetration(checked.kinematics.sphere_centers) + checked.sphere_inflation
+        depth = self.penetration(checked.kinematics.sphere_centers, checked.sphere_inflation)
         if self.settings.mode == 'binary':  # a max, not any() of a comparison: 8x faster here
             cost = (depth.amax(-1) > 0).to(self.dtype)
         else:

@@ -96,8 +96,11 @@ class CostStack:
         calls = {}
         if self.checks_steps():
             checked, owner = self.collision_steps(rollout, self.first_steps, self.step_stride)
+            every_step = len(owner) == checked.shape[1]  # then owner is 0..H-1
         for term in active:
-            if term.checks_steps:
+            if term.checks_steps and every_step:
+                calls[term.name] = lambda term=term: term(checked)
+            elif term.checks_steps:
                 calls[term.name] = lambda term=term: term(checked)[:, owner]
             else:
                 calls[term.name] = lambda term=term: term(rollout)
