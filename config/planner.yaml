@@ -102,6 +102,7 @@ mppi_planner:
     markers_period: 0.1
     diagnostics_period: 1.0
     worker_threads: 1
+    worker_cpu: -1
     # Ball tracker (task balance): the measurement noise of the simulated perception
     # (torque_controller sim.ball_position_noise), white-noise acceleration, restart gate.
     ball_measurement_noise: 0.002

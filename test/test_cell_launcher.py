@@ -1,4 +1,4 @@
-"""The cell launcher ends its nodes when it is itself ended, and keeps every log."""
+"""The cell launcher ends its nodes when it is itself ended, keeps every log, splits the cores."""
 
 import os
 import signal
@@ -6,8 +6,9 @@ import subprocess
 import sys
 import time
 
+import pytest
 from ros_harness import fresh_domain_id
-from storm_ros.tooling.cell_launcher import NodeProcess
+from storm_ros.tooling.cell_launcher import Cell, NodeProcess, split_cpus
 
 LAUNCHER = """
 import sys, time
@@ -60,3 +61,19 @@ def test_a_restarted_node_keeps_the_log_of_the_one_before(tmp_path):
         assert first.log_path.exists()
     finally:
         second.stop()
+
+
+@pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason='needs two CPUs')
+def test_split_cores_keeps_the_nodes_off_the_workers_cpu(tmp_path):
+    node_cpus, worker_cpu = split_cpus()
+    assert worker_cpu not in node_cpus
+    cell = Cell(fresh_domain_id(), lockstep=True, nodes=('joint_state_filter',),
+                log_dir=tmp_path, split_cores=True)
+    try:
+        time.sleep(3.0)  # the node has started its executor and DDS threads by now
+        pid = cell.processes['joint_state_filter'].process.pid
+        threads = os.listdir(f'/proc/{pid}/task')
+        assert len(threads) > 1
+        assert all(os.sched_getaffinity(int(tid)) == set(node_cpus) for tid in threads)
+    finally:
+        cell.stop()

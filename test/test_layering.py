@@ -11,8 +11,8 @@ from pathlib import Path
 PACKAGE = Path(__file__).resolve().parents[1] / 'storm_ros'
 CORE_PACKAGES = ('bag', 'collision', 'control', 'estimation', 'mpc', 'perception', 'robot',
                  'sim', 'world')
-CORE_MODULES = ('camera_settings', 'data', 'gc_freeze', 'runtime', 'settings', 'status_keys',
-                'topics')
+CORE_MODULES = ('camera_settings', 'cpu_affinity', 'data', 'gc_freeze', 'runtime', 'settings',
+                'status_keys', 'topics')
 """The core: unit-tested without ROS; what the nodes and the tooling build on."""
 TOOLING = ('storm_ros.tooling',)
 ROS = ('rclpy', 'rosidl_runtime_py', 'builtin_interfaces', 'diagnostic_msgs', 'geometry_msgs',

@@ -1,6 +1,7 @@
 """PlannerWorker: the MPPI controller in its own process, over a pipe and shared memory."""
 
 import dataclasses
+import os
 
 import numpy as np
 import pytest
@@ -85,3 +86,25 @@ def test_a_delayed_request_plans_from_the_commanded_state_then(robot, worker):
     np.testing.assert_allclose(plan.q, q, atol=1e-6)
     np.testing.assert_allclose(plan.qd, qd, atol=1e-6)
     assert np.abs(plan.qd).max() > 1e-3, 'the executed trajectory moves the start'
+
+
+@pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason='needs two CPUs')
+def test_the_worker_and_its_threads_run_on_the_cpu_they_are_given():
+    cpu = max(os.sched_getaffinity(0))
+    handle = PlannerWorker(SETTINGS, CollisionSettings.defaults(), threads=2, cpu=cpu)
+    handle.start()
+    try:
+        threads = os.listdir(f'/proc/{handle.process.pid}/task')
+        assert len(threads) > 1
+        assert {tid: os.sched_getaffinity(int(tid)) for tid in threads} == {
+            tid: {cpu} for tid in threads}
+    finally:
+        handle.close()
+
+
+def test_a_cpu_the_machine_does_not_have_fails_the_start_and_names_it():
+    handle = PlannerWorker(SETTINGS, CollisionSettings.defaults(), threads=1,
+                           cpu=os.cpu_count() + 7)
+    with pytest.raises(RuntimeError, match='failed to start.*sched_setaffinity|Invalid argument'):
+        handle.start()
+    handle.close()

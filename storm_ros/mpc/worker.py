@@ -110,14 +110,16 @@ class PlannerWorker:
     """
     Handle to the planner process, used from the node's process.
 
-    settings: MPPISettings; collision: CollisionSettings (read at start-up). Call ``start()``,
+    settings: MPPISettings; collision: CollisionSettings (read at start-up);
+    threads: torch threads (0: torch's default); cpu: the CPU the process runs
+    on (-1: any; one that does not exist fails the start-up). Call ``start()``,
     then ``set_goal``/``request``; ``receive(timeout)`` returns a PlanOutput, an
     error string, or None. ``request`` and ``receive`` may run on different
     threads (the node's executor and its plan receiver).
     """
 
     def __init__(self, settings, collision, max_horizon: int = 200,
-                 max_grid_voxels: int = 2_000_000, threads: int = 0):
+                 max_grid_voxels: int = 2_000_000, threads: int = 0, cpu: int = -1):
         from storm_ros.robot.model import RobotModel
         self.dof = RobotModel.load().dof
         self.layout = shared_layout(self.dof, max_horizon, max_grid_voxels)
@@ -126,7 +128,8 @@ class PlannerWorker:
         self._pipe, child = context.Pipe()
         self.process = context.Process(
             target=_worker_main, name='mppi_worker', daemon=True,
-            args=(child, self.shared.memory.name, self.layout, settings, collision, threads))
+            args=(child, self.shared.memory.name, self.layout, settings, collision, threads,
+                  cpu))
         self._seq = 0
         self.settings_version = 0
         self.busy_with = None
@@ -241,13 +244,16 @@ class PlannerWorker:
         self.shared.close(unlink=True)
 
 
-def _worker_main(pipe, memory_name, layout, settings, collision, threads) -> None:
-    """Child process: build the controller, then serve messages until 'stop'."""
+def _worker_main(pipe, memory_name, layout, settings, collision, threads, cpu) -> None:
+    """Child process: pin itself to ``cpu`` (>= 0), build the controller, serve until 'stop'."""
     shared = SharedArrays(layout, memory_name)
     try:
         from storm_ros.mpc.planner import Planner
+        from storm_ros.cpu_affinity import pin_to_cpus
         from storm_ros.runtime import configure_torch
 
+        if cpu >= 0:  # unpickling the arguments imported torch, which started threads
+            pin_to_cpus('self', {cpu})
         configure_torch(threads or None)
         planner = Planner(settings, collision)
     except Exception:  # report any start-up failure to the node instead of dying silently

@@ -98,6 +98,9 @@ class PlannerNodeSettings:
                                         0.01, 10.0)
     worker_threads: int = setting('torch threads of the worker process (0: torch default)',
                                   0, 64, read_only=True)
+    worker_cpu: int = setting('CPU the worker process is pinned to (-1: any); with the '
+                              'other nodes kept off that CPU the planner runs undisturbed '
+                              '(README, "Time modes")', -1, 1023, read_only=True)
     ball_measurement_noise: float = setting('ball tracker: standard deviation of the measured '
                                             'ball position per axis (m)', 1e-5, 0.1,
                                             read_only=True)
@@ -149,7 +152,7 @@ class MPPIPlannerNode(Node):
         self.governor = ParticleGovernor(options.min_particles, mppi.num_particles,
                                          mppi.control_period)
         self.worker = PlannerWorker(self._worker_settings(), self.collision.current,
-                                    threads=options.worker_threads)
+                                    threads=options.worker_threads, cpu=options.worker_cpu)
         self.get_logger().info('starting the MPPI worker process')
         self.worker.start()
         self._lock = threading.Lock()

@@ -17,6 +17,7 @@ import sys
 import tempfile
 import threading
 
+from storm_ros.cpu_affinity import pin_to_cpus
 import yaml
 
 CELL_NODES = ('torque_controller', 'joint_state_filter', 'pointcloud_filter', 'mppi_planner')
@@ -46,9 +47,11 @@ class NodeProcess:
 
     def __init__(self, node: str, domain_id: int, parameters: dict | None = None,
                  log_dir: str | Path | None = None, remaps: dict | None = None,
-                 name: str | None = None, env: dict | None = None):
+                 name: str | None = None, env: dict | None = None, cpus=None):
         """
         Start the node now; ``env``: environment variables beyond this process's.
+
+        ``cpus``: the CPUs the process may run on (None: any), as ``taskset -c``.
 
         Its output goes to ``<name>.log`` in ``log_dir``; a restart into the same
         folder writes ``<name>.restart<k>.log`` and keeps the earlier logs.
@@ -73,6 +76,8 @@ class NodeProcess:
         self._log = open(self.log_path, 'w')
         self.process = subprocess.Popen(args, env=env, stdout=self._log,
                                         stderr=subprocess.STDOUT)
+        if cpus is not None:  # at once: the threads and processes it starts inherit it
+            pin_to_cpus(self.process.pid, cpus)
 
     def output(self) -> str:
         return self.log_path.read_text()
@@ -105,6 +110,19 @@ def exit_on_sigterm() -> None:
         signal.signal(signal.SIGTERM, _exit_on_sigterm)
 
 
+def split_cpus() -> tuple[list[int], int]:
+    """
+    Return (the nodes' CPUs, the worker's CPU): the last usable CPU for the worker.
+
+    On two cores the four nodes then share one core and the optimiser has the
+    other to itself (docs/realtime.md, "Splitting the cores").
+    """
+    cpus = sorted(os.sched_getaffinity(0))
+    if len(cpus) < 2:
+        raise ValueError(f'split_cores needs two CPUs, this process may use {cpus}')
+    return cpus[:-1], cpus[-1]
+
+
 class Cell:
     """
     The four cell nodes; ``parameters`` maps a node name to its ``-p`` overrides.
@@ -112,15 +130,23 @@ class Cell:
     With ``bag`` (a folder that must not exist yet) a bag_recorder starts first and
     records there until ``stop()`` (config/bag_recorder.yaml's topics unless
     ``parameters['bag_recorder']`` says otherwise). ``env``: environment
-    variables of every node started, restarts included.
+    variables of every node started, restarts included. ``split_cores``: the
+    planner's worker gets the last CPU of this process's affinity to itself,
+    every node the others (``split_cpus``).
     """
 
     def __init__(self, domain_id: int, lockstep: bool, parameters: dict | None = None,
                  log_dir: str | Path | None = None, nodes=CELL_NODES,
-                 bag: str | Path | None = None, env: dict | None = None):
+                 bag: str | Path | None = None, env: dict | None = None,
+                 split_cores: bool = False):
         exit_on_sigterm()
         self.domain_id = domain_id
         self.env = env
+        self.node_cpus = None
+        if split_cores:
+            self.node_cpus, worker_cpu = split_cpus()
+            parameters = {**(parameters or {}), 'mppi_planner': {
+                'worker_cpu': worker_cpu, **(parameters or {}).get('mppi_planner', {})}}
         self.log_dir = Path(log_dir or tempfile.mkdtemp(prefix='storm_ros-cell-'))
         self.processes: dict[str, NodeProcess] = {}
         parameters = parameters or {}
@@ -144,7 +170,8 @@ class Cell:
 
     def start(self, node: str, parameters: dict) -> NodeProcess:
         """(Re)start one node of the cell."""
-        process = NodeProcess(node, self.domain_id, parameters, self.log_dir, env=self.env)
+        process = NodeProcess(node, self.domain_id, parameters, self.log_dir, env=self.env,
+                              cpus=self.node_cpus)
         self.processes[node] = process
         return process
 

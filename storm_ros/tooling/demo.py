@@ -94,6 +94,9 @@ def main(argv=None) -> int:
     parser.add_argument('--timeout', type=float, default=15.0,
                         help='give up on a goal after this long (s of sim time)')
     parser.add_argument('--domain-id', type=int, default=None)
+    parser.add_argument('--split-cores', action='store_true',
+                        help="give the planner's worker the last CPU to itself, the nodes "
+                        'the others')
     parser.add_argument('--bag', default=None,
                         help='record the run into this bag folder (default: '
                         'bags/demo_<date>_<time>)')
@@ -102,7 +105,8 @@ def main(argv=None) -> int:
     bag = args.bag or datetime.now().strftime('bags/demo_%Y%m%d_%H%M%S')
     parameters = {} if args.lockstep else {
         'mppi_planner': parameter_file_values(REALTIME_FILE, 'mppi_planner')}
-    cell = Cell(domain, lockstep=args.lockstep, parameters=parameters, bag=bag)
+    cell = Cell(domain, lockstep=args.lockstep, parameters=parameters, bag=bag,
+                split_cores=args.split_cores)
     print(f'cell started (ROS_DOMAIN_ID={domain}, {"lockstep" if args.lockstep else "realtime"}'
           f'), logs in {cell.log_dir}, recording to {bag}')
     monitor = CellMonitor(domain)

@@ -30,6 +30,8 @@ def add_arguments(parser) -> None:
     parser.add_argument('--window', type=float, default=4.0, help='s of sim time per count')
     parser.add_argument('--worker-threads', type=int, default=None,
                         help='torch threads of the planner worker (default: config/planner.yaml)')
+    parser.add_argument('--split-cores', action='store_true',
+                        help="the planner's worker on the last CPU, the nodes on the others")
 
 
 def run(args) -> None:
@@ -37,7 +39,8 @@ def run(args) -> None:
     planner = {'num_particles': args.particles[0]}
     if args.worker_threads is not None:
         planner['worker_threads'] = args.worker_threads
-    cell = Cell(domain, lockstep=False, parameters={'mppi_planner': planner})
+    cell = Cell(domain, lockstep=False, parameters={'mppi_planner': planner},
+                split_cores=args.split_cores)
     monitor = CellMonitor(domain)
     period = MPPISettings.defaults().control_period
     goals = load_goals()
