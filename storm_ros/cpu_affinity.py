@@ -9,7 +9,11 @@ def pin_to_cpus(pid, cpus) -> None:
 
     Threads started later inherit it from the thread that starts them; the
     threads that exist already (e.g. torch's pool, made on import) are set one
-    by one. OSError for a CPU the machine does not have.
+    by one; one that ends meanwhile is skipped. OSError for a CPU the machine
+    does not have, FileNotFoundError for a process that has ended.
     """
     for thread in os.listdir(f'/proc/{pid}/task'):
-        os.sched_setaffinity(int(thread), cpus)
+        try:
+            os.sched_setaffinity(int(thread), cpus)
+        except ProcessLookupError:
+            continue
