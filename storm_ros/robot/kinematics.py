@@ -209,8 +209,7 @@ class LinkPose:
         self._joints = [(i, joint.parent_frame, joint.kind == 'revolute',
                          joint_rows(joint.origin, joint.axis, joint.kind == 'revolute'))
                         for i, joint in enumerate(tree.joints) if i + 1 in on_path]
-        offset = tree.link_offset[link]
-        self._offset_t = homogeneous(offset[:3, :3], offset[:3, 3]).T
+        self._offset_t = tree.link_offset[link].T
 
     def __call__(self, q) -> tuple[np.ndarray, np.ndarray]:
         """Return the link's rotation (3, 3) and position (3,) m, base frame, at q (n,) rad."""

@@ -142,14 +142,14 @@ class Cell:
         exit_on_sigterm()
         self.domain_id = domain_id
         self.env = env
-        self.node_cpus = None
-        if split_cores:
-            self.node_cpus, worker_cpu = split_cpus()
-            parameters = {**(parameters or {}), 'mppi_planner': {
-                'worker_cpu': worker_cpu, **(parameters or {}).get('mppi_planner', {})}}
         self.log_dir = Path(log_dir or tempfile.mkdtemp(prefix='storm_ros-cell-'))
         self.processes: dict[str, NodeProcess] = {}
         parameters = parameters or {}
+        self.node_cpus = None
+        if split_cores:
+            self.node_cpus, worker_cpu = split_cpus()
+            parameters = {**parameters, 'mppi_planner': {
+                'worker_cpu': worker_cpu, **parameters.get('mppi_planner', {})}}
         if bag is not None:
             nodes = ('bag_recorder', *nodes)
             parameters = {**parameters, 'bag_recorder': {

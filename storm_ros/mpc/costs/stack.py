@@ -96,12 +96,13 @@ class CostStack:
         calls = {}
         if self.checks_steps():
             checked, owner = self.collision_steps(rollout, self.first_steps, self.step_stride)
-            every_step = len(owner) == checked.shape[1]  # then owner is 0..H-1
+            every_step = len(owner) == checked.shape[1]  # then owner is 0..H-1: no copy
+
+            def spread(cost):
+                return cost if every_step else cost[:, owner]
         for term in active:
-            if term.checks_steps and every_step:
-                calls[term.name] = lambda term=term: term(checked)
-            elif term.checks_steps:
-                calls[term.name] = lambda term=term: term(checked)[:, owner]
+            if term.checks_steps:
+                calls[term.name] = lambda term=term: spread(term(checked))
             else:
                 calls[term.name] = lambda term=term: term(rollout)
         return calls
