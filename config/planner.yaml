@@ -58,6 +58,7 @@ mppi_planner:
       joint_limits:
         weight: 100.0
         margin: 0.1
+        back_off: 0.002
       manipulability:
         weight: 10.0
         threshold: 0.05

@@ -27,6 +27,9 @@ class JointLimitSettings:
     weight: float = setting('alpha_j weight of the joint-limit cost', 0.0, 1e6)
     margin: float = setting('k_jl: soft limits shrink the range by this share at each end '
                             '(the cost is 1 at the hard limit)', 0.01, 0.45)
+    back_off: float = setting('rad: the position cost starts this far inside the soft limits '
+                              '(constraint tightening against the plan\'s overshoot of them)',
+                              0.0, 0.05)
 
 
 def soft_bounds(lower, upper, margin: float):
@@ -36,24 +39,29 @@ def soft_bounds(lower, upper, margin: float):
 
 
 def band_violation(x: torch.Tensor, lower: torch.Tensor, upper: torch.Tensor,
-                   margin: float) -> torch.Tensor:
-    """Return the 2-norm over j of (x (..., n) outside the soft bounds / band_j) as (...)."""
+                   margin: float, back_off: float = 0.0) -> torch.Tensor:
+    """
+    Return the 2-norm over j of (x (..., n) outside the soft bounds / band_j) as (...).
+
+    The bounds are the soft bounds tightened by ``back_off`` (units of x); the
+    band stays k_jl (hi - lo).
+    """
     soft_lower, soft_upper = soft_bounds(lower, upper, margin)
-    middle, half_width = (soft_lower + soft_upper) / 2, (soft_upper - soft_lower) / 2
+    middle, half_width = (soft_lower + soft_upper) / 2, (soft_upper - soft_lower) / 2 - back_off
     outside = (x - middle).abs_().sub_(half_width).clamp_(min=0.0)  # distance beyond a bound
     return torch.linalg.vector_norm(outside.div_(margin * (upper - lower)), dim=-1)
 
 
 def joint_limit_cost(q: torch.Tensor, qd: torch.Tensor, lower: torch.Tensor, upper: torch.Tensor,
-                     velocity: torch.Tensor, margin: float) -> torch.Tensor:
+                     velocity: torch.Tensor, margin: float, back_off: float = 0.0) -> torch.Tensor:
     """
     Return the joint-limit cost (K, H) of q (rad), qd (rad/s) (K, H, n).
 
     lower, upper (n,) rad and velocity (n,) rad/s are the hard limits; margin
-    is k_jl (> 0).
+    is k_jl (> 0); back_off (rad) tightens the position bounds only.
     """
-    return band_violation(q, lower, upper, margin) + band_violation(qd, -velocity, velocity,
-                                                                    margin)
+    return (band_violation(q, lower, upper, margin, back_off)
+            + band_violation(qd, -velocity, velocity, margin))
 
 
 class JointLimitCost(CostTerm):
@@ -72,4 +80,4 @@ class JointLimitCost(CostTerm):
         """Return the weighted joint-limit cost (K, H) of a Rollout."""
         s = self.settings
         return s.weight * joint_limit_cost(rollout.q, rollout.qd, self._lower, self._upper,
-                                           self._velocity, s.margin)
+                                           self._velocity, s.margin, s.back_off)
