@@ -205,12 +205,13 @@ ablations:
   latency:
     title: 'Emulated planner latency'
     about: >-
-      The six hard poses with the torque_controller's `lockstep_latency` at 0, 60
-      and 120 ms: every command applies that long after the state it was planned
-      from. The planner's `delay_compensation` is set to the latency or `off` (in
-      lockstep the planner measures no latency, so its default `auto` would be
-      off).
-    goals: hard_poses
+      Table 2's ten goals, trials of 10 s, with the torque_controller's
+      `lockstep_latency` at 0, 60 and 120 ms: every command applies that long after
+      the state it was planned from. The planner's `delay_compensation` is set to
+      the latency or `off` (in lockstep the planner measures no latency, so its
+      default `auto` would be off).
+    goals: paper_poses
+    trial_duration: 10.0
     rows:
       - {label: 0 ms, parameters: {}}
       - {label: 60 ms, parameters: {delay_compensation: '0.06'},

@@ -58,6 +58,8 @@ mppi_planner:
       joint_limits:
         weight: 100.0
         margin: 0.1
+        # The position cost starts 2 mrad inside the soft limits: without it the plan
+        # crossed them by up to 0.13 mrad (paper Table 4, docs/decisions.md).
         back_off: 0.002
       manipulability:
         weight: 10.0

@@ -101,6 +101,16 @@ def test_stop_cost():
     assert cost[0, :-1].abs().max().item() == 0.0
 
 
+def test_joint_limit_back_off_moves_the_position_bounds_not_the_band():
+    lower, upper = torch.tensor([-1.0, 0.0]), torch.tensor([1.0, 2.0])
+    soft_upper = soft_bounds(lower, upper, 0.1)[1]
+    q = torch.stack([soft_upper - 0.06, soft_upper - 0.04])[None]  # (1, 2 steps, 2 joints)
+    cost = joint_limit_cost(q, torch.zeros_like(q), lower, upper, torch.tensor([2.0, 2.0]), 0.1,
+                            back_off=0.05)
+    # the second step is 0.01 rad past the tightened bounds of both joints, bands 0.2 rad
+    assert cost[0].tolist() == pytest.approx([0.0, 0.05 * 2 ** 0.5], rel=1e-5)
+
+
 def test_joint_limit_cost_is_in_units_of_the_soft_band():
     lower, upper = torch.tensor([-1.0, 0.0]), torch.tensor([1.0, 2.0])
     position = soft_bounds(lower, upper, 0.1)

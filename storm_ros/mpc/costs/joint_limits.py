@@ -11,6 +11,13 @@ self-collision term is 1 at contact: a weight means the same for every joint,
 and the paper's weights give the paper's Table 4 (docs/results.md). The
 squared violation in radians, this term before, cost a joint 0.1 rad into its
 band 0.01 of the weight, and weight 1000 hardly kept joints out of the band.
+
+The position cost starts ``back_off`` rad inside the soft limits (the band,
+the unit, stays k_jl (hi - lo)). With the kink of Eq 3 on the soft limit, a
+goal that pulls a joint outward leaves the mean plan resting on the kink, and
+the sampling noise carries it a fraction of a mrad across (0.13 mrad for 0.1 s
+at weight 500, docs/decisions.md): constraint tightening by more than that
+keeps the arm inside the limits that the metrics count.
 """
 
 from dataclasses import dataclass
@@ -28,7 +35,7 @@ class JointLimitSettings:
     margin: float = setting('k_jl: soft limits shrink the range by this share at each end '
                             '(the cost is 1 at the hard limit)', 0.01, 0.45)
     back_off: float = setting('rad: the position cost starts this far inside the soft limits '
-                              '(constraint tightening against the plan\'s overshoot of them)',
+                              '(constraint tightening against the plan overshooting them)',
                               0.0, 0.05)
 
 
