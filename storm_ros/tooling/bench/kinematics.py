@@ -7,7 +7,7 @@ import numpy as np
 from storm_ros.robot.kinematics import LinkPoses
 from storm_ros.robot.model import RobotModel
 from storm_ros.runtime import configure_torch
-from storm_ros.tooling.bench.timing import machine, measure, ratio
+from storm_ros.tooling.bench.timing import header, measure, ratio
 import torch
 
 
@@ -27,7 +27,7 @@ def run(args) -> None:
     with contextlib.redirect_stderr(io.StringIO()):  # pk warns about the <mujoco> tag
         chain = pk.build_chain_from_urdf(robot.tree.path.read_bytes()).to(dtype=torch.float32)
         serial = pk.SerialChain(chain, robot.ee_link).to(dtype=torch.float32)
-    print(f'machine: {machine()}')
+    print(header())
     print(f'task: FK of all {len(robot.tree.link_names)} links + {robot.ee_link} Jacobian, '
           'float32, CPU')
     rng = np.random.default_rng(0)

@@ -19,7 +19,7 @@ import numpy as np
 from storm_ros import status_keys
 from storm_ros.mpc.mppi_settings import MPPISettings
 from storm_ros.tooling.bench.cpu import CpuWindow
-from storm_ros.tooling.bench.timing import machine
+from storm_ros.tooling.bench.timing import header
 from storm_ros.tooling.cell_launcher import Cell
 from storm_ros.tooling.cell_monitor import CellMonitor
 from storm_ros.tooling.demo import load_goals
@@ -44,7 +44,7 @@ def run(args) -> None:
     monitor = CellMonitor(domain)
     period = MPPISettings.defaults().control_period
     goals = load_goals()
-    print(f'machine: {machine()}')
+    print(header())
     print(f'task: the four cell nodes, realtime, full cost stack, horizon '
           f'{MPPISettings.defaults().horizon}; target {1 / period:.0f} Hz')
     sustained = None

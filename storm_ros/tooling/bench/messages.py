@@ -15,7 +15,7 @@ from storm_ros.control.reference import JointCommand
 from storm_ros.nodes.cdr import JointStateDecoder, JointStateEncoder
 from storm_ros.nodes.messages import command_to_cdr, joint_state_arrays, trajectory_to_command
 from storm_ros.robot.model import RobotModel
-from storm_ros.tooling.bench.timing import machine, measure, ratio
+from storm_ros.tooling.bench.timing import header, measure, ratio
 from trajectory_msgs.msg import JointTrajectory
 
 POINTS = 31  # a 30-step plan and its start
@@ -46,7 +46,7 @@ def run(args) -> None:
         ('JointTrajectory from bytes, to a checked command',
          lambda: trajectory_to_command(trajectory, names),
          lambda: deserialize_message(trajectory, JointTrajectory))]
-    print(f'machine: {machine()}')
+    print(header())
     print(f'per message, {args.repeats} repeats; peer: rclpy (de)serialisation of the same '
           'message object alone')
     for label, ours, theirs in rows:

@@ -27,7 +27,7 @@ from storm_ros.mpc.schedule import time_to_end
 from storm_ros.robot.model import RobotModel
 from storm_ros.runtime import configure_torch
 from storm_ros.tooling.bench.scene import scene_points
-from storm_ros.tooling.bench.timing import machine, measure, ratio, Timing
+from storm_ros.tooling.bench.timing import header, measure, ratio, Timing
 import torch
 
 
@@ -130,7 +130,7 @@ def run(args) -> None:
     configure_torch()
     robot = RobotModel.load()
     defaults = MPPISettings.defaults()
-    print(f'machine: {machine()}')
+    print(header())
     print('task: one MPPI iteration, costs pose + stop + velocity + joint limits + '
           f'manipulability, horizon {args.horizon}, float32, CPU, '
           f'{torch.get_num_threads()} threads')

@@ -25,7 +25,7 @@ from storm_ros.perception.cloud_filter import CloudFilter, PointCloudFilterSetti
 from storm_ros.perception.mask_accuracy import SimulatedDepth
 from storm_ros.perception.robot_body import RobotBody
 from storm_ros.robot.model import RobotModel
-from storm_ros.tooling.bench.timing import machine, measure, Timing
+from storm_ros.tooling.bench.timing import header, measure, Timing
 from storm_ros.world.scene import Primitive, Scene
 
 WARMUP = 5
@@ -78,7 +78,7 @@ def run(args) -> None:
     settings = dataclasses.replace(PointCloudFilterSettings.defaults(), mode='streaming')
     cloud_filter = CloudFilter(RobotBody(robot, settings.robot_point_spacing), settings,
                                camera.camera_to_base())
-    print(f'machine: {machine()}')
+    print(header())
     print(f'frame {camera.width}x{camera.height}; voxel {settings.voxel_size} m, '
           f'{settings.outlier_filter} outliers, mask margin {settings.mask_margin} m')
     cell = SimulatedDepth(robot, camera)

@@ -18,7 +18,7 @@ import time
 import numpy as np
 from rosbags.highlevel import AnyReader
 from storm_ros import status_keys, topics
-from storm_ros.tooling.bench.timing import machine
+from storm_ros.tooling.bench.timing import header
 from storm_ros.tooling.cell_launcher import Cell
 from storm_ros.tooling.cell_monitor import CellMonitor
 from storm_ros.tooling.demo import load_goals
@@ -50,7 +50,7 @@ def run(args) -> None:
                 parameters={'bag_recorder': {'storage': args.storage}})
     monitor = CellMonitor(domain)
     goals = load_goals()
-    print(f'machine: {machine()}')
+    print(header())
     print(f'task: the demo cell in realtime plus bag_recorder ({args.storage}), '
           f'{args.duration:.0f} s of wall time')
     try:

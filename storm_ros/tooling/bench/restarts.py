@@ -18,7 +18,7 @@ import time
 from storm_ros import topics
 from storm_ros.nodes.diagnostics import INPUT_CHECK_PERIOD, INPUT_TIMEOUT
 from storm_ros.tooling.bench.starvation import start_hog
-from storm_ros.tooling.bench.timing import machine
+from storm_ros.tooling.bench.timing import header
 from storm_ros.tooling.cell_launcher import Cell, UDP_ONLY
 from storm_ros.tooling.cell_monitor import CellMonitor
 from storm_ros.tooling.demo import load_goals
@@ -54,7 +54,7 @@ def restart(cell: Cell, monitor: CellMonitor, timeout: float) -> float | None:
 def run(args) -> int:
     domain = random.randint(1, 200)
     env = UDP_ONLY if args.transport == 'udp' else None
-    print(f'machine: {machine()}')
+    print(header())
     print(f'task: {args.restarts} restarts of the {NODE} after kill -9, lockstep cell, '
           f'transport {args.transport}, {args.hogs} busy loops beside it')
     hogs = [start_hog(core=None) for _ in range(args.hogs)]

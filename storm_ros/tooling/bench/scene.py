@@ -8,7 +8,7 @@ from storm_ros.mpc.costs.scene_collision import SceneCollisionCost
 from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.robot.model import RobotModel
 from storm_ros.runtime import configure_torch
-from storm_ros.tooling.bench.timing import machine, measure, ratio
+from storm_ros.tooling.bench.timing import header, measure, ratio
 from storm_ros.world.scene import Scene
 import torch
 
@@ -36,7 +36,7 @@ def run(args) -> None:
     robot = RobotModel.load()
     kinematics = robot.kinematics()
     points = scene_points()
-    print(f'machine: {machine()}')
+    print(header())
 
     def build():
         return DistanceGrid.from_points(points, settings.scene_grid_lower,

@@ -12,7 +12,7 @@ import numpy as np
 from storm_ros.collision.factory import make_self_collision
 from storm_ros.robot.model import RobotModel
 from storm_ros.runtime import configure_torch
-from storm_ros.tooling.bench.timing import machine, measure, ratio
+from storm_ros.tooling.bench.timing import header, machine, measure, ratio
 import torch
 
 METHODS = {
@@ -65,7 +65,7 @@ def run(args) -> None:
     learned = make_self_collision('learned', robot, fallback_to_analytic=False)
     analytic = make_self_collision('analytic', robot)
     pruned = make_self_collision('pruned', robot, fallback_to_analytic=False)
-    print(f'machine: {machine()}')
+    print(header())
     print('task: self-collision penetration of a batch, float32, CPU; '
           'ratio = analytic / learned (by median; > 1: learned faster)')
     rng = np.random.default_rng(0)

@@ -32,7 +32,7 @@ from storm_ros.camera_settings import load_camera_settings
 from storm_ros.nodes.messages import seconds_to_stamp, xyz_to_cloud
 from storm_ros.nodes.qos import RELIABLE, SENSOR
 from storm_ros.sim.simulated_cell import SimulatedCell
-from storm_ros.tooling.bench.timing import machine, measure
+from storm_ros.tooling.bench.timing import header, measure
 
 NODE_MODULE = 'storm_ros.nodes.torque_controller'
 WINDOW = 0.5
@@ -180,7 +180,7 @@ def label(busy: bool, camera_rate: float | None) -> str:
 
 
 def run(args) -> None:
-    print(f'machine: {machine()}, load average {os.getloadavg()[0]:.1f}', flush=True)
+    print(f'{header()}\nload average {os.getloadavg()[0]:.1f}', flush=True)
     ray_cast_costs()
     rclpy.init()
     node = rclpy.create_node('sim_bench')

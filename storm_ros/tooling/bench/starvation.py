@@ -23,7 +23,7 @@ from storm_ros import status_keys
 from storm_ros.control.torque_law import ACCEPTED, STALE
 from storm_ros.settings import parameter_file_values
 from storm_ros.sim.simulated_cell import STEP_COUNTERS
-from storm_ros.tooling.bench.timing import machine
+from storm_ros.tooling.bench.timing import header
 from storm_ros.tooling.cell_launcher import Cell
 from storm_ros.tooling.cell_monitor import CellMonitor
 from storm_ros.tooling.demo import load_goals, REALTIME_FILE
@@ -98,7 +98,7 @@ def run(args) -> int:
     cell = Cell(domain, lockstep=False, parameters={'mppi_planner': planner})
     monitor = CellMonitor(domain)
     goals = load_goals()
-    print(f'machine: {machine()}')
+    print(header())
     print(f'task: the realtime cell, {planner["num_particles"]} particles, adaptive particles '
           f'{args.adaptive_particles}; a busy loop on core 0 (nice {args.nice}) for '
           f'{args.seconds} s mid-motion')

@@ -48,6 +48,35 @@ def machine() -> str:
             f'({torch.get_num_threads()} threads), Python {platform.python_version()}')
 
 
+def host_speed() -> str:
+    """
+    Return one line: this host's speed now, to compare figures taken at different times.
+
+    A 1024 x 1024 float32 product on one torch thread (GFLOP/s) and a Python
+    loop of additions (ns per step). Shared hosts change speed: the project's
+    2-core AMD EPYC measured 95 and 29 GFLOP/s on different days
+    (docs/benchmarks.md).
+    """
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    a = torch.randn(1024, 1024)
+    product = measure(lambda: a @ a, repeats=9, warmup=2)
+    torch.set_num_threads(threads)
+    steps, start = 1_000_000, time.perf_counter()
+    total = 0
+    for i in range(steps):
+        total += i
+    loop_ns = (time.perf_counter() - start) / steps * 1e9
+    gflops = 2 * 1024 ** 3 / product.median_ms / 1e6
+    return (f'host speed: matmul 1024^2 on one thread {gflops:.0f} GFLOP/s, '
+            f'Python loop {loop_ns:.0f} ns per step')
+
+
+def header() -> str:
+    """Return the lines every benchmark prints first: the machine and its speed now."""
+    return f'machine: {machine()}\n{host_speed()}'
+
+
 def ratio(slow: Timing, fast: Timing) -> float:
     """How many times faster ``fast`` is than ``slow`` (by median)."""
     return slow.median_ms / fast.median_ms
