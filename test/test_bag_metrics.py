@@ -101,6 +101,18 @@ def test_reader_recovers_the_streams(measured, robot):
     np.testing.assert_allclose(record.latency_ms, [10.0, 20.0, 30.0])
 
 
+def test_a_part_of_the_record_holds_only_what_was_stamped_in_it(measured):
+    record, _, _ = measured
+    second_goal = record.goals[1].time
+    part = record.between(second_goal, np.inf)
+    assert part.state_time.min() >= second_goal and len(part.state_time) == pytest.approx(
+        REST / 2 * RATE, abs=1)
+    assert len(part.position) == len(part.velocity) == len(part.state_time)
+    assert [g.time for g in part.goals] == [second_goal]
+    assert (part.command_time >= second_goal).all() and len(part.command_time) > 0
+    assert len(record.between(0.0, second_goal).goals) == 1
+
+
 def test_a_goal_stamped_ahead_is_timed_at_its_stamp(robot, tmp_path):
     # As the planner applies it: a stamp behind the clock or from another clock counts
     # from the goal's arrival.

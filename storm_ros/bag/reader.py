@@ -48,6 +48,17 @@ class CellRecord:
     latency_ms: np.ndarray
     counts: dict[str, int]
 
+    def between(self, start: float, end: float) -> 'CellRecord':
+        """Return the part of the record stamped in [start, end) s (counts: the whole bag's)."""
+        def inside(times):
+            return (times >= start) & (times < end)
+        states, commands, latencies = (inside(self.state_time), inside(self.command_time),
+                                       inside(self.latency_time))
+        return CellRecord(self.state_time[states], self.position[states], self.velocity[states],
+                          self.command_time[commands], self.command_acceleration[commands],
+                          [g for g in self.goals if start <= g.time < end],
+                          self.latency_time[latencies], self.latency_ms[latencies], self.counts)
+
 
 def _stamp(header) -> float:
     return header.stamp.sec + 1e-9 * header.stamp.nanosec

@@ -155,7 +155,7 @@ def main(argv=None) -> int:
     run, metrics, record = measure_run(args.out)
     plot_record(record, metrics, MPPISettings.defaults(), args.out)
     write_tables(run, config)
-    page = render([run], config, args.out)
+    page = render([run], [record], metrics, config, args.out)
     (args.out / 'results.md').write_text(page)
     print(page)
     print(format_table([s.row() for s in run.segments], COLUMNS))

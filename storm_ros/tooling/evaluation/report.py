@@ -13,13 +13,14 @@ reaching`` writes the same page for its own run into its folder.
 import argparse
 import os
 from pathlib import Path
-import shutil
 
 from matplotlib.figure import Figure
 import numpy as np
-from storm_ros.bag.reaching_metrics import SegmentMetrics, write_csv
+from storm_ros.bag.plots import plot_errors, plot_joint_velocities
+from storm_ros.bag.reaching_metrics import ReachingMetrics, SegmentMetrics, write_csv
+from storm_ros.bag.reader import CellRecord
 from storm_ros.data import load_yaml
-from storm_ros.mpc.mppi_settings import PLANNER_NODE
+from storm_ros.mpc.mppi_settings import MPPISettings, PLANNER_NODE
 from storm_ros.sim.simulated_cell import NODE_NAME as SIMULATOR_NODE
 from storm_ros.tooling.evaluation.runs import measure_run, node_defaults, Run, Trial
 
@@ -137,16 +138,20 @@ def table2_rows(runs: list[Run], config: dict) -> list[dict]:
             {'row': 'paper STORM (real robot)', **config['paper_table2']}]
 
 
-def _table2_figures(runs: list[Run], figures: Path, link: str) -> list[str]:
-    """Copy the Table 2 run's EE error and joint velocity plots; return their links."""
-    source = next(run.folder for run in runs if any(t.experiment == TABLE2 for t in run.trials))
-    names = ('ee_error.png', 'joint_velocities.png')
-    if figures.resolve() != source.resolve():
-        for name in names:
-            shutil.copy(source / name, figures / f'table2_{name}')
-        names = tuple(f'table2_{name}' for name in names)
-    return [f'![EE error against time]({link}{names[0]})',
-            f'![joint velocities]({link}{names[1]})']
+def _table2_figures(runs: list[Run], records: list[CellRecord], metrics: ReachingMetrics,
+                    figures: Path, link: str) -> list[str]:
+    """Plot the EE errors and joint velocities of the Table 2 trials; return their links."""
+    run, record = next((run, record) for run, record in zip(runs, records)
+                       if any(t.experiment == TABLE2 for t in run.trials))
+    indices = [i for i, t in enumerate(run.trials) if t.experiment == TABLE2]
+    after = indices[-1] + 1  # trial i is the bag's goal i
+    end = record.goals[after].time if after < len(record.goals) else np.inf
+    part = record.between(record.goals[indices[0]].time, end)
+    errors, velocities = figures / 'table2_ee_error.png', figures / 'table2_joint_velocities.png'
+    plot_errors(part, metrics, errors)
+    plot_joint_velocities(part, metrics.clearance.robot, MPPISettings.defaults(), velocities)
+    return [f'![EE error against time]({link}{errors.name})',
+            f'![joint velocities]({link}{velocities.name})']
 
 
 REPEATS_ABOUT = """\
@@ -193,11 +198,14 @@ def repeat_rows(runs: list[Run]) -> list[dict]:
     return rows
 
 
-def render(runs: list[Run], config: dict, figures: Path, link: str = '') -> str:
+def render(runs: list[Run], records: list[CellRecord], metrics: ReachingMetrics, config: dict,
+           figures: Path, link: str = '') -> str:
     """
     Return the page of ``runs`` (markdown) and write its figures into ``figures``.
 
-    link: the figures folder as the page links it (relative to the page).
+    records: each run's CellRecord (for the Table 2 figures); metrics: the
+    ReachingMetrics they were measured with; link: the figures folder as the
+    page links it (relative to the page).
     """
     done = {t.experiment for run in runs for t in run.trials}
     text = ["# Results: the paper's experiments in simulation", '', INTRO, '',
@@ -213,7 +221,7 @@ def render(runs: list[Run], config: dict, figures: Path, link: str = '') -> str:
         if name == TABLE2:
             columns = ['row', *TABLE2_COLUMNS, 'reached']
             text += [markdown_table(table2_rows(runs, config), columns), '',
-                     *_table2_figures(runs, figures, link)]
+                     *_table2_figures(runs, records, metrics, figures, link)]
             continue
         errorbar_plot(spec['title'], _groups(runs, name), figures / f'ablation_{name}.png')
         text += [markdown_table(ablation_rows(runs, name),
@@ -245,7 +253,7 @@ def main(argv=None) -> int:
     parser.add_argument('--page', type=Path, default=Path('docs/results.md'))
     parser.add_argument('--figures', type=Path, default=Path('docs/figures'))
     args = parser.parse_args(argv)
-    runs = [measure_run(folder)[0] for folder in args.runs]
+    runs, all_metrics, records = zip(*(measure_run(folder) for folder in args.runs))
     seen: dict[str, Path] = {}
     for run in runs:
         for experiment in dict.fromkeys(t.experiment for t in run.trials):
@@ -254,6 +262,7 @@ def main(argv=None) -> int:
             seen[experiment] = run.folder
     args.figures.mkdir(parents=True, exist_ok=True)
     link = os.path.relpath(args.figures, args.page.parent)
-    args.page.write_text(render(runs, load_yaml(CONFIG), args.figures, f'{link}/'))
+    args.page.write_text(render(list(runs), list(records), all_metrics[0], load_yaml(CONFIG),
+                                args.figures, f'{link}/'))
     print(f'wrote {args.page} and its figures in {args.figures}')
     return 0
