@@ -3,8 +3,12 @@
 from pathlib import Path
 
 import pytest
+from storm_ros.collision.factory import make_self_collision
 from storm_ros.gc_freeze import freeze_start_up_objects
+from storm_ros.mpc.mppi_controller import MPPIController
+from storm_ros.mpc.mppi_settings import MPPISettings
 from storm_ros.robot.model import RobotModel
+from storm_ros.settings import updated
 import torch
 import yaml
 
@@ -48,6 +52,16 @@ def one_thread():
     torch.set_num_threads(1)
     yield
     torch.set_num_threads(threads)
+
+
+def controller_with_self_collision(robot: RobotModel, overrides: dict) -> MPPIController:
+    """Return an MPPIController at the defaults + ``overrides`` with its self-collision model."""
+    settings = updated(MPPISettings.defaults(), overrides)
+    term = settings.cost.self_collision
+    controller = MPPIController(robot, settings)
+    controller.costs['self_collision'].model = make_self_collision(term.model, robot,
+                                                                   margin=term.margin)
+    return controller
 
 
 class HandClock:

@@ -1,14 +1,12 @@
 """The joint-limit term's back-off in the kinematic closed loop (paper Table 4)."""
 
+from conftest import controller_with_self_collision
 import numpy as np
 import pytest
-from storm_ros.collision.factory import make_self_collision
 from storm_ros.data import load_yaml
 from storm_ros.mpc.costs.joint_limits import soft_bounds
 from storm_ros.mpc.harness import KinematicHarness
-from storm_ros.mpc.mppi_controller import MPPIController
 from storm_ros.mpc.mppi_settings import MPPISettings
-from storm_ros.settings import updated
 
 TARGET = load_yaml('config/self_collision_targets.yaml')['targets'][1]
 """Every solution of this target holds joint 4 about 60 % into its soft band: the
@@ -18,17 +16,12 @@ DURATION = 2.5  # s of simulated time: joint 4 arrives at its soft limit after a
 
 def deepest_excess(robot, back_off: float) -> tuple[float, int]:
     """Return the largest signed excess (rad) of a joint over its soft limits, steps beyond."""
-    defaults = MPPISettings.defaults()
-    settings = updated(defaults, {'cost.joint_limits.weight': 500.0,
-                                  'cost.joint_limits.back_off': back_off})
-    term = settings.cost.self_collision
-    controller = MPPIController(robot, settings)
-    controller.costs['self_collision'].model = make_self_collision(term.model, robot,
-                                                                   margin=term.margin)
+    controller = controller_with_self_collision(robot, {'cost.joint_limits.weight': 500.0,
+                                                        'cost.joint_limits.back_off': back_off})
     controller.set_goal(TARGET['position'], TARGET['quaternion_xyzw'])
     q = KinematicHarness(controller, robot.ready).run(DURATION).arrays()['q']
     lower, upper = soft_bounds(robot.limits.lower, robot.limits.upper,
-                               settings.cost.joint_limits.margin)
+                               controller.settings.cost.joint_limits.margin)
     excess = np.maximum(lower - q, q - upper).max(axis=1)
     return float(excess.max()), int(np.sum(excess > 0))
 

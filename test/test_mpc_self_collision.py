@@ -1,14 +1,11 @@
 """Self-colliding targets in the kinematic closed loop (paper Table 3)."""
 
+from conftest import controller_with_self_collision
 import numpy as np
 import pytest
 from storm_ros.collision.analytic import AnalyticSelfCollision
-from storm_ros.collision.factory import make_self_collision
 from storm_ros.data import load_yaml
 from storm_ros.mpc.harness import KinematicHarness
-from storm_ros.mpc.mppi_controller import MPPIController
-from storm_ros.mpc.mppi_settings import MPPISettings
-from storm_ros.settings import updated
 import torch
 
 TARGETS = load_yaml('config/self_collision_targets.yaml')['targets']
@@ -17,11 +14,7 @@ DURATION = 4.0  # s of simulated time per target
 
 def steps_in_self_collision(robot, weight, target, stop_at_first=False):
     """Run the target with collision weight ``weight``; count the steps in self-collision."""
-    settings = updated(MPPISettings.defaults(), {'cost.self_collision.weight': weight})
-    term = settings.cost.self_collision
-    controller = MPPIController(robot, settings)
-    controller.costs['self_collision'].model = make_self_collision(term.model, robot,
-                                                                   margin=term.margin)
+    controller = controller_with_self_collision(robot, {'cost.self_collision.weight': weight})
     controller.set_goal(target['position'], target['quaternion_xyzw'])
     harness = KinematicHarness(controller, robot.ready)
     exact = AnalyticSelfCollision(robot, dtype=torch.float64)
