@@ -39,12 +39,12 @@ def run(args) -> None:
     planner = {'num_particles': args.particles[0]}
     if args.worker_threads is not None:
         planner['worker_threads'] = args.worker_threads
+    print(header())
     cell = Cell(domain, lockstep=False, parameters={'mppi_planner': planner},
                 split_cores=args.split_cores)
     monitor = CellMonitor(domain)
     period = MPPISettings.defaults().control_period
     goals = load_goals()
-    print(header())
     print(f'task: the four cell nodes, realtime, full cost stack, horizon '
           f'{MPPISettings.defaults().horizon}; target {1 / period:.0f} Hz')
     sustained = None

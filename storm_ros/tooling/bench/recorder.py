@@ -46,11 +46,11 @@ def stream_stamps(bag: Path, topic: str) -> np.ndarray:
 def run(args) -> None:
     domain = random.randint(1, 200)
     bag = Path(tempfile.mkdtemp(prefix='storm_ros-bench-')) / 'bag'
+    print(header())
     cell = Cell(domain, lockstep=False, bag=bag,
                 parameters={'bag_recorder': {'storage': args.storage}})
     monitor = CellMonitor(domain)
     goals = load_goals()
-    print(header())
     print(f'task: the demo cell in realtime plus bag_recorder ({args.storage}), '
           f'{args.duration:.0f} s of wall time')
     try:

@@ -95,10 +95,10 @@ def run(args) -> int:
     domain = random.randint(1, 200)
     planner = parameter_file_values(REALTIME_FILE, 'mppi_planner')
     planner['adaptive_particles'] = args.adaptive_particles
+    print(header())
     cell = Cell(domain, lockstep=False, parameters={'mppi_planner': planner})
     monitor = CellMonitor(domain)
     goals = load_goals()
-    print(header())
     print(f'task: the realtime cell, {planner["num_particles"]} particles, adaptive particles '
           f'{args.adaptive_particles}; a busy loop on core 0 (nice {args.nice}) for '
           f'{args.seconds} s mid-motion')

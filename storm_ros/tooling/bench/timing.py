@@ -73,7 +73,12 @@ def host_speed() -> str:
 
 
 def header() -> str:
-    """Return the lines every benchmark prints first: the machine and its speed now."""
+    """
+    Return the lines every benchmark prints first: the machine and its speed now.
+
+    Call it before the benchmark starts any process: a cell starting up beside
+    the probe took it from 64-69 to 20-31 GFLOP/s here.
+    """
     return f'machine: {machine()}\n{host_speed()}'
 
 
