@@ -91,7 +91,6 @@ class CollisionSteps:
         self._levers = kinematics.chain.tensor(levers)
         self._self_levers = kinematics.chain.tensor(self_levers)
         self._layout = None
-        self._columns_of = None
 
     @staticmethod
     def checked(horizon: int, first: int, stride: int) -> np.ndarray:
@@ -112,15 +111,6 @@ class CollisionSteps:
                                  torch.as_tensor(owner, device=device))
         return self._layout[1]
 
-    def _columns(self, k: int, h: int) -> torch.Tensor:
-        """Return the batch columns (K*C,) of the checked steps of the layout, rows k*H + h."""
-        key = (k, self._layout[0])
-        if self._columns_of is None or self._columns_of[0] != key:
-            checked = self._layout[1][0]
-            rows = torch.arange(k, device=checked.device)[:, None] * h
-            self._columns_of = key, (rows + checked).reshape(-1)
-        return self._columns_of[1]
-
     def __call__(self, rollout, first: int, stride: int) -> tuple[CheckedRollout, torch.Tensor]:
         """
         Return the CheckedRollout of a Rollout and the owner map (H,).
@@ -137,7 +127,7 @@ class CollisionSteps:
             q = rollout.q
         else:
             q = rollout.q[:, checked]
-            frames = whole.frames.columns(self._columns(k, h))
+            frames = whole.frames.steps(k, h, checked)
             kinematics = KinematicsResult(None, None, self.kinematics.sphere_centers(frames),
                                           frames)
         if len(checked) == h:
