@@ -227,7 +227,7 @@ class MPPIController:
         """Roll out sequences (K, H, n) from ``state``, with the kinematics the costs need."""
         rollout = integrate(self._tensor(state.q), self._tensor(state.qd), sequences, self.dt)
         rollout.kinematics = self.kinematics(
-            rollout.q.reshape(-1, self.robot.dof), jacobian=self.costs.needs_jacobian(),
+            rollout.q.reshape(-1, self.robot.dof), jacobian=False,
             spheres=self.costs.needs_spheres())
         return rollout
 

@@ -130,10 +130,10 @@ class MPPISettings:
 class CollisionSettings:
     """How the planner builds its collision terms: compiled kernels and the scene grid."""
 
-    compile_kernels: bool = setting('run the pruned self-collision pairs and the nearest '
-                                    'scene lookup through torch.compile (a few seconds at '
-                                    'start-up, cached on disk; eager if it fails)',
-                                    read_only=True)
+    compile_kernels: bool = setting('run the pruned self-collision pairs, the nearest '
+                                    'scene lookup, the manipulability and the joint limits '
+                                    'through torch.compile (a few seconds at start-up, cached '
+                                    'on disk; eager if it fails)', read_only=True)
     scene_grid_resolution: float = setting('voxel size of the scene distance grid (m)',
                                            0.005, 0.2)
     scene_grid_lower: list[float] = setting('minimum corner of the scene grid in '

@@ -298,27 +298,19 @@ class PointsOnLinks:
         return self.rows(frames).permute(2, 0, 1)
 
 
-def cross_rows(a: torch.Tensor, b: torch.Tensor, out: torch.Tensor) -> torch.Tensor:
-    """Cross product over the first axis of component-major (3, ...) tensors, into out."""
-    torch.sub(a[1] * b[2], a[2] * b[1], out=out[0])
-    torch.sub(a[2] * b[0], a[0] * b[2], out=out[1])
-    torch.sub(a[0] * b[1], a[1] * b[0], out=out[2])
-    return out
-
-
-def geometric_jacobian(frames: FramePoses, point: torch.Tensor,
-                       moves_point: torch.Tensor, revolute: torch.Tensor) -> torch.Tensor:
+def jacobian_rows(axis: torch.Tensor, joint_origin: torch.Tensor, point: torch.Tensor,
+                  turning: torch.Tensor, sliding: torch.Tensor) -> torch.Tensor:
     """
-    Geometric Jacobian (B, 6, n) of a point: rows linear (m/s) then angular (rad/s).
+    Geometric Jacobian (6, n, B) of a point, rows linear (m/s) then angular (rad/s).
 
-    point: (3, B) base frame, component-major; moves_point: (n,) float, 1 for
-    joints on the path from the root to the point; revolute: (n,) float, 1
-    revolute, 0 prismatic. Returns a batch-first view of (6, n, B) storage.
+    axis, joint_origin (3, n, B): FramePoses' world joint axes and points on
+    them; point (3, B) m, base frame, component-major; turning, sliding (n, 1):
+    1 for a revolute (prismatic) joint on the path from the root to the point,
+    else 0. Without in-place operations, so that torch.compile fuses it into
+    the kernel that reads it (storm_ros.mpc.costs.manipulability).
     """
-    axis = frames.axis
-    jac = torch.empty((6,) + axis.shape[1:], dtype=axis.dtype, device=axis.device)
-    cross_rows(axis, point[:, None, :] - frames.joint_origin, out=jac[:3])
-    rev = (revolute * moves_point)[:, None]
-    jac[:3].mul_(rev).addcmul_(axis, ((1.0 - revolute) * moves_point)[:, None])
-    torch.mul(axis, rev, out=jac[3:])
-    return jac.permute(2, 0, 1)
+    lever = point[:, None] - joint_origin
+    cross = torch.stack([axis[1] * lever[2] - axis[2] * lever[1],
+                         axis[2] * lever[0] - axis[0] * lever[2],
+                         axis[0] * lever[1] - axis[1] * lever[0]])
+    return torch.cat([cross * turning + axis * sliding, axis * turning])

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 from storm_ros.data import data_path
 from storm_ros.robot.kinematics import (
-    FramePoses, geometric_jacobian, Kinematics, LinkPose, LinkPoses, PointsOnLinks,
+    FramePoses, jacobian_rows, Kinematics, LinkPose, LinkPoses, PointsOnLinks,
     pose12_to_matrix)
 from storm_ros.robot.transforms import matrix_to_quat_xyzw
 from storm_ros.robot.urdf_tree import KinematicTree, read_kinematic_tree
@@ -237,17 +237,19 @@ class RobotKinematics:
         self._spheres = PointsOnLinks(self.chain, list(model.spheres.link), model.spheres.center)
         self.sphere_radius = self.chain.tensor(model.spheres.radius)
         ee_frames = model.tree.frame_ancestors(model.tree.link_frame[model.ee_link])
-        self._moves_ee = self.chain.tensor([float(i + 1 in ee_frames) for i in range(model.dof)])
-        self._revolute = self.chain.tensor([float(j.kind == 'revolute')
-                                            for j in model.tree.joints])
+        moves_ee = np.array([i + 1 in ee_frames for i in range(model.dof)])
+        revolute = np.array([j.kind == 'revolute' for j in model.tree.joints])
+        # (n, 1): 1 for the revolute (prismatic) joints that move the end effector.
+        self.ee_turning = self.chain.tensor((moves_ee & revolute)[:, None])
+        self.ee_sliding = self.chain.tensor((moves_ee & ~revolute)[:, None])
 
     def __call__(self, q: torch.Tensor, jacobian: bool = True,
                  spheres: bool = True) -> KinematicsResult:
         """Kinematics of q (B, n) rad."""
         frames = self.chain.frames(q)
         ee = self._ee.rows(frames)[0]
-        jac = (geometric_jacobian(frames, ee[9:], self._moves_ee, self._revolute)
-               if jacobian else None)
+        jac = (jacobian_rows(frames.axis, frames.joint_origin, ee[9:], self.ee_turning,
+                             self.ee_sliding).permute(2, 0, 1) if jacobian else None)
         centers = self.sphere_centers(frames) if spheres else None
         return KinematicsResult(ee.t(), jac, centers, frames)
 

@@ -55,8 +55,8 @@ def band_violation(x: torch.Tensor, lower: torch.Tensor, upper: torch.Tensor,
     """
     soft_lower, soft_upper = soft_bounds(lower, upper, margin)
     middle, half_width = (soft_lower + soft_upper) / 2, (soft_upper - soft_lower) / 2 - back_off
-    outside = (x - middle).abs_().sub_(half_width).clamp_(min=0.0)  # distance beyond a bound
-    return torch.linalg.vector_norm(outside.div_(margin * (upper - lower)), dim=-1)
+    outside = ((x - middle).abs() - half_width).clamp(min=0.0)  # distance beyond a bound
+    return (outside / (margin * (upper - lower))).square().sum(-1).sqrt()
 
 
 def joint_limit_cost(q: torch.Tensor, qd: torch.Tensor, lower: torch.Tensor, upper: torch.Tensor,
@@ -65,7 +65,8 @@ def joint_limit_cost(q: torch.Tensor, qd: torch.Tensor, lower: torch.Tensor, upp
     Return the joint-limit cost (K, H) of q (rad), qd (rad/s) (K, H, n).
 
     lower, upper (n,) rad and velocity (n,) rad/s are the hard limits; margin
-    is k_jl (> 0); back_off (rad) tightens the position bounds only.
+    is k_jl (> 0); back_off (rad) tightens the position bounds only. Without
+    in-place operations, so that torch.compile fuses it into one pass.
     """
     return (band_violation(q, lower, upper, margin, back_off)
             + band_violation(qd, -velocity, velocity, margin))
@@ -76,6 +77,7 @@ class JointLimitCost(CostTerm):
 
     name = 'joint_limits'
     Settings = JointLimitSettings
+    kernel_function = staticmethod(joint_limit_cost)
 
     def __init__(self, settings: JointLimitSettings, kinematics):
         super().__init__(settings, kinematics)
@@ -83,8 +85,15 @@ class JointLimitCost(CostTerm):
         self._lower, self._upper = tensor(limits.lower), tensor(limits.upper)
         self._velocity = tensor(limits.velocity)
 
+    def warm_up_inputs(self, batch: int) -> tuple:
+        """Return the kernel's arguments for ``batch`` rollouts of 2 steps."""
+        q, qd = (torch.zeros(batch, 2, len(self._lower), dtype=self.dtype, device=self.device)
+                 for _ in range(2))
+        s = self.settings
+        return q, qd, self._lower, self._upper, self._velocity, s.margin, s.back_off
+
     def __call__(self, rollout) -> torch.Tensor:
         """Return the weighted joint-limit cost (K, H) of a Rollout."""
         s = self.settings
-        return s.weight * joint_limit_cost(rollout.q, rollout.qd, self._lower, self._upper,
-                                           self._velocity, s.margin, s.back_off)
+        return s.weight * self.kernel(rollout.q, rollout.qd, self._lower, self._upper,
+                                      self._velocity, s.margin, s.back_off)

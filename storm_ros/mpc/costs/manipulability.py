@@ -5,20 +5,20 @@ Manipulability cost (paper Eq 4, continuous form).
 
 with J the (6, n) end-effector geometric Jacobian and k_m = 0.05 (Haviland &
 Corke's value for the Panda). det(J J^T) is computed by Gaussian elimination on
-the upper triangle of the 6 x 6 symmetric positive semi-definite matrix, with
-the batch as the last, contiguous axis: on a CPU this is several times faster
-than batched 6 x 6 matrix products and torch.linalg.det. The Gram matrix is
-formed by elementwise products over contiguous rows as well, one row of the
-upper triangle at a time (measured, one thread, 2-core AMD EPYC: 0.47 / 1.18 ms
-at 6,000 / 15,000 Jacobians, against 0.77 / 2.78 ms for the full matrix at
-once and 2.7 ms at 6,000 for an einsum, which runs as tiny batched matrix
-products; as fast as the same code through torch.compile, 0.53 / 1.37 ms,
-which would add 3 s to every planner start).
+the upper triangle of the 6 x 6 symmetric positive semi-definite matrix, each
+entry a (B,) row over the batch: every operation is elementwise per
+configuration, several times faster on a CPU than batched 6 x 6 matrix
+products or torch.linalg.det. The planner runs the Jacobian and the
+elimination as one compiled kernel, which never stores the Jacobians
+(measured, one thread, 2-core AMD EPYC, 6,000 configurations: 0.22 ms against
+0.69 ms for the eager Jacobian and elimination; about 0.7 s more at planner
+start-up with the inductor cache on disk, docs/compute.md).
 """
 
 from dataclasses import dataclass
 
 from storm_ros.mpc.costs.term import CostTerm
+from storm_ros.robot.kinematics import jacobian_rows
 from storm_ros.settings import setting
 import torch
 
@@ -33,15 +33,16 @@ class ManipulabilitySettings:
 
 def gram_determinant(jacobian_rows: torch.Tensor) -> torch.Tensor:
     """Return det(J J^T) (B,) of Jacobians stored rows-first (m, n, B)."""
-    m, batch = jacobian_rows.shape[0], jacobian_rows.shape[-1]
-    gram = torch.empty(m, m, batch, dtype=jacobian_rows.dtype, device=jacobian_rows.device)
-    for a in range(m):  # gram[a, b] for b >= a: the matrix is symmetric
-        torch.sum(jacobian_rows[a:a + 1] * jacobian_rows[a:], 1, out=gram[a, a:])
+    m = jacobian_rows.shape[0]
+    gram = {(a, b): (jacobian_rows[a] * jacobian_rows[b]).sum(0)  # upper triangle, (B,)
+            for a in range(m) for b in range(a, m)}
     det = gram[0, 0].clamp(min=0)
-    for s in range(m - 1):  # the Schur complement of pivot s, upper triangle in place
-        factor = gram[s, s + 1:] / gram[s, s].clamp(min=1e-12)
+    for s in range(m - 1):  # the Schur complement of pivot s
+        inverse = 1.0 / gram[s, s].clamp(min=1e-12)
         for i in range(s + 1, m):
-            gram[i, i:].addcmul_(gram[s, i:], factor[i - s - 1], value=-1.0)
+            factor = gram[s, i] * inverse
+            for j in range(i, m):
+                gram[i, j] = gram[i, j] - factor * gram[s, j]
         det = det * gram[s + 1, s + 1].clamp(min=0)
     return det
 
@@ -56,15 +57,36 @@ def manipulability_cost(jacobian_rows: torch.Tensor, threshold: float) -> torch.
     return torch.relu(1.0 - manipulability(jacobian_rows) / threshold)
 
 
+def point_manipulability(axis: torch.Tensor, joint_origin: torch.Tensor, point: torch.Tensor,
+                         turning: torch.Tensor, sliding: torch.Tensor) -> torch.Tensor:
+    """Return the manipulability (B,) at a point; the arguments of kinematics.jacobian_rows."""
+    return manipulability(jacobian_rows(axis, joint_origin, point, turning, sliding))
+
+
 class ManipulabilityCost(CostTerm):
-    """Eq 4 on the end-effector Jacobians of a rollout."""
+    """Eq 4 at the end effector of every step of a rollout."""
 
     name = 'manipulability'
     Settings = ManipulabilitySettings
-    needs_jacobian = True
+    kernel_function = staticmethod(point_manipulability)
+
+    def __init__(self, settings: ManipulabilitySettings, kinematics):
+        super().__init__(settings, kinematics)
+        self._turning, self._sliding = kinematics.ee_turning, kinematics.ee_sliding
+
+    def warm_up_inputs(self, batch: int) -> tuple:
+        """Return the kernel's arguments for ``batch`` configurations (see ``__call__``)."""
+        n = len(self._turning)
+        axis, origin = (torch.zeros(3, n, batch, dtype=self.dtype, device=self.device)
+                        for _ in range(2))
+        ee_pose = torch.zeros(12, batch, dtype=self.dtype, device=self.device)
+        return axis, origin, ee_pose[9:], self._turning, self._sliding
 
     def __call__(self, rollout) -> torch.Tensor:
-        """Return the weighted manipulability cost (K, H) of a Rollout (with Jacobians)."""
+        """Return the weighted manipulability cost (K, H) of a Rollout."""
         s = self.settings
-        rows = rollout.kinematics.jacobian.permute(1, 2, 0)
-        return s.weight * manipulability_cost(rows, s.threshold).view(*rollout.shape)
+        result = rollout.kinematics
+        ee_rows = result.ee_pose12.t()  # (12, B) storage
+        m = self.kernel(result.frames.axis, result.frames.joint_origin, ee_rows[9:],
+                        self._turning, self._sliding)
+        return s.weight * torch.relu(1.0 - m / s.threshold).view(*rollout.shape)

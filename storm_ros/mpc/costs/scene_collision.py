@@ -17,7 +17,6 @@ from dataclasses import dataclass
 import numpy as np
 from storm_ros.collision.scene_grid import DistanceGrid, FAR, nearest_voxel_distance
 from storm_ros.mpc.costs.term import CostTerm
-from storm_ros.runtime import CompiledKernel, WARM_UP_BATCHES
 from storm_ros.settings import setting
 import torch
 
@@ -48,6 +47,7 @@ class SceneCollisionCost(CostTerm):
     name = 'scene_collision'
     Settings = SceneCollisionSettings
     checks_steps = True
+    kernel_function = staticmethod(nearest_voxel_distance)
 
     def __init__(self, settings: SceneCollisionSettings, kinematics,
                  ignored_links=IGNORED_LINKS):
@@ -58,7 +58,6 @@ class SceneCollisionCost(CostTerm):
         self._radius = torch.where(torch.as_tensor(ignored, device=self.device),
                                    -FAR, kinematics.sphere_radius)
         self.grid = None
-        self._nearest_kernel = CompiledKernel(nearest_voxel_distance, False)
 
     @property
     def active(self) -> bool:
@@ -66,24 +65,17 @@ class SceneCollisionCost(CostTerm):
         s = self.settings
         return self.grid is not None and s.mode != 'off' and s.weight > 0
 
-    def compile_kernel(self, logger=None) -> None:
-        """Run the nearest lookup through torch.compile (storm_ros.runtime.CompiledKernel)."""
-        self._nearest_kernel = CompiledKernel(nearest_voxel_distance, True, logger)
-
-    def warm_up(self) -> None:
-        """Compile the nearest lookup now (two batch sizes), if compiling."""
-        if not self._nearest_kernel.compiled:
-            return
-        # Inputs like set_grid's: three distinct columns (compiled code guards on aliasing)
-        # and a grid size unlike the batches (equal sizes would be assumed equal ever after).
-        origin, last, stride = (torch.zeros(1, 3, 1, dtype=self.dtype, device=self.device)
-                                for _ in range(3))
-        distances = torch.full((216,), FAR, dtype=self.dtype, device=self.device)
-        with torch.inference_mode():  # as the MPPI step runs: another grad mode would recompile
-            for batch in WARM_UP_BATCHES:  # centres laid out as the kinematics gives them
-                rows = torch.zeros(len(self._radius), 3, batch, dtype=self.dtype,
-                                   device=self.device)
-                self._nearest_kernel(rows, origin, 0.1, last, stride, distances)
+    def warm_up_inputs(self, batch: int) -> tuple:
+        """Return the nearest lookup's arguments for ``batch`` configurations."""
+        # Like set_grid's: three distinct columns (compiled code guards on aliasing), a
+        # grid size unlike the batches (equal sizes would be assumed equal ever after),
+        # not inference tensors; centres laid out as the kinematics gives them.
+        with torch.inference_mode(False):
+            origin, last, stride = (torch.zeros(1, 3, 1, dtype=self.dtype, device=self.device)
+                                    for _ in range(3))
+            distances = torch.full((216,), FAR, dtype=self.dtype, device=self.device)
+        rows = torch.zeros(len(self._radius), 3, batch, dtype=self.dtype, device=self.device)
+        return rows, origin, 0.1, last, stride, distances
 
     def set_grid(self, grid: DistanceGrid) -> None:
         """Use a new distance grid (e.g. after a new scene cloud)."""
@@ -128,9 +120,8 @@ class SceneCollisionCost(CostTerm):
     def _nearest(self, centers: torch.Tensor) -> torch.Tensor:
         """Read the nearest voxel at centres (B, S, 3); return (B, S) m."""
         rows = centers.permute(1, 2, 0)
-        return self._nearest_kernel(rows, self._origin_column, self.grid.resolution,
-                                    self._last_column, self._stride_column,
-                                    self._distances).t()
+        return self.kernel(rows, self._origin_column, self.grid.resolution,
+                           self._last_column, self._stride_column, self._distances).t()
 
     def _flat(self, index: torch.Tensor) -> torch.Tensor:
         """Flat indices (...) of integral padded-grid indices (..., 3) held as floats."""

@@ -65,10 +65,6 @@ class CostStack:
         """Return the terms that add to the cost now, in registry order."""
         return [term for term in self.terms.values() if self.task in term.tasks and term.active]
 
-    def needs_jacobian(self) -> bool:
-        """Whether the rollout's kinematics should hold the end-effector Jacobians."""
-        return any(term.needs_jacobian for term in self.active())
-
     def checks_steps(self) -> bool:
         """Whether an active term sees the checked steps (a collision term)."""
         return any(term.checks_steps for term in self.active())

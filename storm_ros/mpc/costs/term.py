@@ -9,6 +9,7 @@ it in storm_ros.mpc.costs.registry and giving its values in config/planner.yaml
 is all a new term needs.
 """
 
+from storm_ros.runtime import CompiledKernel, WARM_UP_BATCHES
 import torch
 
 TASKS = ('reach', 'balance')
@@ -19,23 +20,25 @@ class CostTerm:
     """
     Base of the cost terms: holds the term's settings, active while its weight > 0.
 
-    ``tasks``: the tasks the term applies to. ``needs_jacobian``: the rollout's
-    kinematics must carry the end-effector Jacobian. ``checks_steps``: the term
-    is called with the checked steps of a rollout (a
+    ``tasks``: the tasks the term applies to. ``checks_steps``: the term is
+    called with the checked steps of a rollout (a
     storm_ros.mpc.costs.collision_steps.CheckedRollout) and returns (K, C);
-    the stack spreads that over the horizon. A term with a fused tensor
-    kernel overrides ``compile_kernel`` and ``warm_up``.
+    the stack spreads that over the horizon. ``kernel_function``: a pure
+    tensor function the term runs as ``self.kernel`` (a runtime.CompiledKernel,
+    eager until ``compile_kernel``); such a term gives ``warm_up_inputs``.
     """
 
     name: str
     Settings: type
     tasks = TASKS
-    needs_jacobian = False
     checks_steps = False
+    kernel_function = None
 
     def __init__(self, settings, kinematics):
         self.settings = settings
         self.device, self.dtype = kinematics.device, kinematics.dtype
+        if self.kernel_function is not None:
+            self.kernel = CompiledKernel(self.kernel_function, False)
 
     @property
     def active(self) -> bool:
@@ -44,9 +47,25 @@ class CostTerm:
 
     def compile_kernel(self, logger=None) -> None:
         """Run the term's tensor kernel through torch.compile (runtime.CompiledKernel), if any."""
+        if self.kernel_function is not None:
+            self.kernel = CompiledKernel(self.kernel_function, True, logger)
 
+    @torch.inference_mode()  # as the MPPI step runs: another grad mode would recompile
     def warm_up(self) -> None:
         """Compile the term's kernel now rather than in the first plans, if it is compiled."""
+        if self.kernel_function is not None and self.kernel.compiled:
+            for batch in WARM_UP_BATCHES:
+                self.kernel(*self.warm_up_inputs(batch))
+
+    def warm_up_inputs(self, batch: int) -> tuple:
+        """
+        Return arguments of ``kernel`` for ``batch`` configurations, laid out as a step's.
+
+        Called under inference mode, as a step runs: the tensors made here are
+        inference tensors like a rollout's, and the term's own tensors (limits,
+        grid) are not. Compiled code guards on that difference.
+        """
+        raise NotImplementedError
 
     def __call__(self, rollout) -> torch.Tensor:
         """Return the weighted cost (K, H) of a Rollout (K, C of a CheckedRollout)."""

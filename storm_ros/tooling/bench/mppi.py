@@ -58,8 +58,7 @@ def pytorch_mppi_solver(controller: MPPIController, particles: int):
     def running_cost(state, u, t):
         q, qd = state[:, None, :dof], state[:, None, dof:]
         step = Rollout(q, qd, u[:, None], dt[t:t + 1], time_left[t:t + 1])
-        step.kinematics = controller.kinematics(state[:, :dof].contiguous(),
-                                                jacobian=controller.costs.needs_jacobian(),
+        step.kinematics = controller.kinematics(state[:, :dof].contiguous(), jacobian=False,
                                                 spheres=False)
         cost, _ = controller.costs(step)
         return cost[:, 0] * settings.discount ** t
