@@ -78,5 +78,6 @@ def test_the_compiled_terms_agree_with_the_eager_ones(robot):
         for term in kernels:
             ours, theirs = (c.costs.deferred(rollout)[term.name]() for c in (compiled, eager))
             assert compiled.costs[term.name].kernel.compiled
-            torch.testing.assert_close(ours, theirs, atol=1e-5, rtol=1e-4, msg=lambda detail: f'{term.name}: {detail}')
+            torch.testing.assert_close(ours, theirs, atol=1e-5, rtol=1e-4,
+                                       msg=lambda detail: f'{term.name}: {detail}')
             assert theirs.abs().sum() > 0, f'{term.name} is zero on every step: a weak check'
