@@ -135,7 +135,7 @@ def test_manipulability_matches_linalg(robot):
     expected = torch.linalg.det(jacobian @ jacobian.transpose(1, 2)).clamp(min=0).sqrt()
     ours = manipulability(jacobian.permute(1, 2, 0).contiguous())
     torch.testing.assert_close(ours, expected, atol=1e-9, rtol=1e-6)
-    cost = manipulability_cost(jacobian.permute(1, 2, 0).contiguous(), 0.05)
+    cost = manipulability_cost(ours, 0.05)
     torch.testing.assert_close(cost, torch.relu(1 - expected / 0.05), atol=1e-7, rtol=0)
     assert (cost[expected >= 0.05] == 0).all() and (cost[expected < 0.05] > 0).all()
 
@@ -144,4 +144,4 @@ def test_manipulability_of_a_singular_jacobian_is_zero():
     jacobian = torch.zeros(6, 7, 1, dtype=torch.float64)
     jacobian[0, 0] = jacobian[1, 1] = jacobian[2, 2] = 1.0  # rank 3
     assert manipulability(jacobian).item() == pytest.approx(0.0, abs=1e-6)
-    assert manipulability_cost(jacobian, 0.05).item() == pytest.approx(1.0)
+    assert manipulability_cost(manipulability(jacobian), 0.05).item() == pytest.approx(1.0)

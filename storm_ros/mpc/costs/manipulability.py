@@ -52,9 +52,9 @@ def manipulability(jacobian_rows: torch.Tensor) -> torch.Tensor:
     return gram_determinant(jacobian_rows).clamp(min=0).sqrt()
 
 
-def manipulability_cost(jacobian_rows: torch.Tensor, threshold: float) -> torch.Tensor:
-    """Return max(0, 1 - m / k_m) (B,) for Jacobians (6, n, B)."""
-    return torch.relu(1.0 - manipulability(jacobian_rows) / threshold)
+def manipulability_cost(m: torch.Tensor, threshold: float) -> torch.Tensor:
+    """Return max(0, 1 - m / k_m) (...) of manipulabilities m (...), threshold k_m."""
+    return torch.relu(1.0 - m / threshold)
 
 
 def point_manipulability(axis: torch.Tensor, joint_origin: torch.Tensor, point: torch.Tensor,
@@ -89,4 +89,4 @@ class ManipulabilityCost(CostTerm):
         ee_rows = result.ee_pose12.t()  # (12, B) storage
         m = self.kernel(result.frames.axis, result.frames.joint_origin, ee_rows[9:],
                         self._turning, self._sliding)
-        return s.weight * torch.relu(1.0 - m / s.threshold).view(*rollout.shape)
+        return s.weight * manipulability_cost(m, s.threshold).view(*rollout.shape)
