@@ -8,10 +8,10 @@ import mujoco
 import numpy as np
 import pytest
 from storm_ros.data import data_path
-from storm_ros.robot.kinematics import LinkPose
+from storm_ros.robot.kinematics import Kinematics, LinkPose, LinkPoses, pose12_to_matrix
 from storm_ros.robot.model import RobotModel
 from storm_ros.robot.transforms import matrix_to_quat_xyzw, quat_xyzw_to_matrix
-from storm_ros.robot.urdf_tree import URDFError
+from storm_ros.robot.urdf_tree import read_kinematic_tree, URDFError
 import torch
 
 REFERENCE = load_test_data('panda_reference.yaml')
@@ -142,6 +142,50 @@ def test_limits_equal_published_table(robot):
 
 def test_ready_pose_is_published(robot):
     np.testing.assert_allclose(robot.ready, REFERENCE['frames_at_ready']['q'], atol=1e-12)
+
+
+TILTED_JOINTS = [  # name, type, parent, child, origin xyz, origin rpy, axis, limit
+    ('shoulder', 'revolute', 'base', 'upper', '0.1 0 0.3', '0.3 0 0', '0 1 0', 2.0),
+    ('slide', 'prismatic', 'upper', 'slider', '0 0.2 0.1', '0 0.5 0.2', '0.6 0 0.8', 0.2),
+    ('wrist', 'revolute', 'slider', 'tip', '0 0 0.15', '0 0 0', '1 1 0', 2.0),
+    ('elbow', 'revolute', 'upper', 'side', '0.05 0 0', '0 0 1.0', '0 0 1', 2.0)]
+
+
+def tilted_arm_urdf() -> str:
+    """Return a URDF of TILTED_JOINTS: two branches off upper, unit inertias (for MuJoCo)."""
+    inertia = ('<inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" '
+               'ixz="0" iyz="0"/></inertial>')
+    links = ['<link name="base"/>'] + [f'<link name="{j[3]}">{inertia}</link>'
+                                       for j in TILTED_JOINTS]
+    joints = [f'<joint name="{name}" type="{kind}"><parent link="{parent}"/>'
+              f'<child link="{child}"/><origin xyz="{xyz}" rpy="{rpy}"/><axis xyz="{axis}"/>'
+              f'<limit lower="{-limit}" upper="{limit}" effort="1" velocity="1"/></joint>'
+              for name, kind, parent, child, xyz, rpy, axis, limit in TILTED_JOINTS]
+    return '<robot name="tilted">' + ''.join(links + joints) + '</robot>'
+
+
+def test_tilted_axes_prismatic_joints_and_branches_match_mujoco(tmp_path):
+    """Axes off z (the extra column map), a prismatic joint and a branch, in torch and numpy."""
+    path = tmp_path / 'tilted.urdf'
+    path.write_text(tilted_arm_urdf())
+    tree = read_kinematic_tree(path)
+    model = mujoco.MjModel.from_xml_path(str(path))
+    data = mujoco.MjData(model)
+    q = np.random.default_rng(1).uniform(-1.0, 1.0, (50, len(tree.joints))) * [1, 0.2, 1, 1]
+    chain = Kinematics(tree, dtype=torch.float64)
+    links = [joint[3] for joint in TILTED_JOINTS]
+    rotation, position = (x.numpy() for x in pose12_to_matrix(
+        LinkPoses(chain, links)(chain.frames(torch.as_tensor(q)))))
+    for i in range(len(q)):
+        data.qpos[:] = [q[i, tree.joint_names.index(mujoco.mj_id2name(
+            model, mujoco.mjtObj.mjOBJ_JOINT, j))] for j in range(model.njnt)]
+        mujoco.mj_kinematics(model, data)
+        for k, link in enumerate(links):
+            body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, link)
+            expected = np.concatenate([data.xmat[body], data.xpos[body]])
+            for got in ((rotation[i, k], position[i, k]), LinkPose(tree, link)(q[i])):
+                np.testing.assert_allclose(np.concatenate([got[0].ravel(), got[1]]), expected,
+                                           atol=1e-9, err_msg=link)
 
 
 def test_missing_urdf_names_the_file(tmp_path):

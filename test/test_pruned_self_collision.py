@@ -80,11 +80,9 @@ def test_the_compiled_pairs_agree_with_the_eager_ones(robot):
         np.testing.assert_allclose(compiled.penetration(q), eager.penetration(q), atol=1e-6)
 
 
-def test_a_kernel_that_cannot_compile_warns_once_and_runs_eagerly(monkeypatch):
+def test_a_kernel_that_cannot_compile_warns_once_and_runs_eagerly():
     from torch._inductor import config
 
-    monkeypatch.setattr(config.cpp, 'cxx', ('/nonexistent/c++',))
-    monkeypatch.setattr(config, 'fx_graph_cache', False)
     messages = []
 
     class Logger:
@@ -94,9 +92,12 @@ def test_a_kernel_that_cannot_compile_warns_once_and_runs_eagerly(monkeypatch):
     def doubled_cosine(x):
         return 2.0 * torch.cos(x) + 0.5
 
-    kernel = CompiledKernel(doubled_cosine, True, Logger())
-    x = torch.linspace(0.0, 1.0, 1000)
-    for _ in range(3):
-        assert torch.equal(kernel(x), doubled_cosine(x))
+    # config.patch, not monkeypatch: undoing a monkeypatch of the config module leaves
+    # fx_graph_cache missing, and every later compile in the process fails.
+    with config.patch({'cpp.cxx': ('/nonexistent/c++',), 'fx_graph_cache': False}):
+        kernel = CompiledKernel(doubled_cosine, True, Logger())
+        x = torch.linspace(0.0, 1.0, 1000)
+        for _ in range(3):
+            assert torch.equal(kernel(x), doubled_cosine(x))
     assert not kernel.compiled
     assert len(messages) == 1 and 'doubled_cosine' in messages[0] and 'eagerly' in messages[0]

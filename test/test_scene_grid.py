@@ -116,3 +116,20 @@ def test_base_spheres_on_the_table_are_ignored(robot, kinematics):
     every_link = scene_cost(kinematics, margin=0.02, ignored_links=())
     every_link.set_grid(grid)
     assert every_link(rollout).item() == 1.0
+
+
+def test_spheres_that_cannot_reach_the_scene_are_not_looked_up(robot, kinematics):
+    """The skipped spheres clear the obstacle in every configuration; others touch it."""
+    box = box_surface([0.55, 0.0, 0.25], [0.2, 0.3, 0.3], spacing=0.01)
+    grid = DistanceGrid.from_points(box, LOWER, UPPER, RESOLUTION)
+    cost = scene_cost(kinematics, margin=0.02)
+    cost.set_grid(grid)
+    first = cost.checked_spheres().start
+    assert 2 < first < len(robot.spheres.link), 'skips more than the base, keeps the hand'
+    q = np.random.default_rng(2).uniform(robot.limits.lower, robot.limits.upper,
+                                         (5000, robot.dof))
+    centers = kinematics(torch.as_tensor(q), jacobian=False).sphere_centers
+    depth = kinematics.sphere_radius + 0.02 - cost.distance(centers)  # every sphere
+    assert depth[:, :first].max() < 0.0
+    assert (depth[:, first:] > 0).any(dim=1).float().mean() > 0.05
+    torch.testing.assert_close(cost.penetration(centers), depth[:, first:])

@@ -123,6 +123,8 @@ class MPPIController:
                                settings.max_dt)
         self.dt = self.dt64.to(self.device, self.dtype)
         self._step_starts = start_times(self.dt64).to(self.device, self.dtype)
+        self._dt_column = self.dt64.numpy()[:, None]  # (H, 1) s, for the plan's integration
+        self._step_ends = torch.cumsum(self.dt64, 0).numpy()
         self._discounts = settings.discount ** torch.arange(
             settings.horizon, dtype=self.dtype, device=self.device)
 
@@ -214,14 +216,18 @@ class MPPIController:
         """
         s = self.settings
         special = SPECIAL_SEQUENCES + len(s.braking_delays) + s.zero_acceleration_particles
-        noise = self.sampler.sample(s.num_particles - special, s.horizon)
-        samples = self.mean + self.std * noise
-        extra = [self.mean[None], self.best[None], self._braking(qd0),
-                 torch.zeros(s.zero_acceleration_particles, s.horizon, self.robot.dof,
-                             dtype=self.dtype, device=self.device)]
-        samples = torch.cat([samples] + extra)
-        return torch.maximum(torch.minimum(samples, self._acceleration_limit),
-                             -self._acceleration_limit)
+        count = s.num_particles - special
+        samples = torch.empty(s.num_particles, s.horizon, self.robot.dof, dtype=self.dtype,
+                              device=self.device)
+        torch.addcmul(self.mean, self.std, self.sampler.sample(count, s.horizon),
+                      out=samples[:count])
+        braking = count + SPECIAL_SEQUENCES
+        zero = braking + len(s.braking_delays)
+        samples[count] = self.mean
+        samples[count + 1] = self.best
+        samples[braking:zero] = self._braking(qd0)
+        samples[zero:] = 0.0
+        return samples.clamp_(-self._acceleration_limit, self._acceleration_limit)
 
     def rollout(self, state: RobotState, sequences: torch.Tensor) -> Rollout:
         """Roll out sequences (K, H, n) from ``state``, with the kinematics the costs need."""
@@ -269,20 +275,24 @@ class MPPIController:
 
     def _plan(self, state: RobotState, t: float, rollout: Rollout, terms, total,
               best: int) -> Plan:
+        """
+        Return the Plan of a step.
+
+        The mean's states are integrated as ``integrate`` does, in float64
+        numpy: on a few (H, n) arrays that is cheaper than torch's calls.
+        """
         k, h = rollout.shape
-        mean = integrate(self._tensor(state.q), self._tensor(state.qd), self.mean[None],
-                         self.dt)
+        q, qd = np.array(state.q, float), np.array(state.qd, float)
+        mean_qdd = self.mean.cpu().numpy().astype(float)
+        dt = self._dt_column
+        mean_qd = qd + np.cumsum(mean_qdd * dt, axis=0)
         cheapest = torch.topk(total, min(BEST_ROLLOUTS, k), largest=False).indices
-        ee = rollout.kinematics.ee_position.reshape(k, h, 3)[cheapest]
-        q = np.asarray(state.q, float).copy()
+        ee = rollout.kinematics.ee_pose12.view(k, h, 12)[cheapest, :, 9:]
+        best_costs = torch.stack([term[best] for term in terms.values()]).sum(1).tolist()
         ee_position, ee_quaternion = self.robot.ee_pose(q)
         return Plan(
-            time=t, q=q, qd=np.asarray(state.qd, float).copy(),
-            ee_position=ee_position, ee_quaternion=ee_quaternion,
-            qdd=self.mean[0].double().cpu().numpy(),
-            step_times=torch.cumsum(self.dt64, 0).numpy(),
-            mean_q=mean.q[0].double().cpu().numpy(), mean_qd=mean.qd[0].double().cpu().numpy(),
-            mean_qdd=self.mean.double().cpu().numpy(),
-            best_ee_positions=ee.double().cpu().numpy(),
-            costs={name: float(term[best].sum()) for name, term in terms.items()},
-            total_cost=float(total[best]))
+            time=t, q=q, qd=qd, ee_position=ee_position, ee_quaternion=ee_quaternion,
+            qdd=mean_qdd[0], step_times=self._step_ends,
+            mean_q=q + np.cumsum(mean_qd * dt, axis=0), mean_qd=mean_qd, mean_qdd=mean_qdd,
+            best_ee_positions=ee.cpu().numpy().astype(float),
+            costs=dict(zip(terms, best_costs)), total_cost=float(total[best]))

@@ -132,11 +132,16 @@ class Planner:
         measured (q, qd) moved on with their accelerations. With no plan yet,
         or with delay None (compensation off), the state itself.
         """
+        return self._predict(stamp, q, qd, qdd, delay, self.off_plan(stamp, q))
+
+    def _predict(self, stamp: float, q, qd, qdd, delay: float | None,
+                 off_plan: float) -> RobotState:
+        """``predict``, given ``off_plan(stamp, q)``."""
         if delay is None or not self.sent:
             return RobotState(np.asarray(q, float), np.asarray(qd, float), np.asarray(qdd, float))
         start = stamp + delay
         commanded = followed(self.sent, start).desired(start)
-        if self.off_plan(stamp, q) <= self.controller.settings.start_tolerance:
+        if off_plan <= self.controller.settings.start_tolerance:
             return RobotState(*commanded)
         q, qd = integrate_followed(self.sent, q, qd, stamp, start)
         return RobotState(q, qd, commanded[2])
@@ -149,14 +154,15 @@ class Planner:
         a state off the plan starts a new episode first (``restart``; the plan's
         ``restarted``).
         """
-        restarted = self.off_plan(stamp, q) > self.controller.settings.restart_threshold
+        off_plan = self.off_plan(stamp, q)
+        restarted = off_plan > self.controller.settings.restart_threshold
         if restarted:
             self.restart()
             qdd = np.zeros_like(qdd)
             if self._new_goal is not None:
                 self.set_goal(*self._new_goal)
         self._new_goal = None
-        state = self.predict(stamp, q, qd, qdd, delay)
+        state = self._predict(stamp, q, qd, qdd, delay, off_plan)
         if self.controller.goal_position is None:
             self.controller.set_goal(*self.robot.ee_pose(state.q))
         start = stamp + (delay or 0.0)

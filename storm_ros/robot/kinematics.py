@@ -11,13 +11,19 @@ T' = T X, mixes columns only:
 
 one (4, 4) @ (4, 3B) product for the whole batch. A revolute joint is
 
-    child = parent * A * Rz(q) * Q^T,    Rz(q) = cos q * Cz + sin q * Sz + Kz
+    child = parent * A * Rz(q) * Q^T
 
-(A = joint origin * Q, Q turns the joint axis onto z), which makes one joint
-one (12, 4) @ (4, 3B) product plus two fused multiply-adds: no small batched
-matrix multiplications, which are slow on CPUs, and under a third of the
-multiply-adds of a product on 12-vectors of rotation and position. Fixed links are constant
-offsets of their moving frame (see urdf_tree).
+(A = joint origin * Q, Q turns the joint axis onto z). J = parent * A is one
+such product; Rz(q) then turns J's x and y columns in place,
+
+    x' = cos q * x + sin q * y,    y' = cos q * y - sin q * x,
+
+with z' = z the world joint axis and the origin a point on it; Q^T is one
+more product where the axis is not z (a prismatic joint adds q * z to the
+origin instead). So a joint costs one small product and four fused
+multiply-adds over the batch rows: no small batched matrix multiplications,
+which are slow on CPUs. Fixed links are constant offsets of their moving
+frame (see urdf_tree).
 
 ``pose12 = [R00 R01 R02 R10 R11 R12 R20 R21 R22 px py pz]`` (row-major
 rotation, then position) is the format of the link poses handed to the costs
@@ -40,18 +46,12 @@ IDENTITY_POSE = np.eye(4)[:, :3]
 """The pose (4, 3) of the base frame itself: axes e_x, e_y, e_z, origin 0."""
 
 
-def homogeneous(matrix: np.ndarray, translation: np.ndarray, corner: float = 1.0) -> np.ndarray:
-    """
-    4x4 matrix [[matrix, translation], [0, corner]].
-
-    ``matrix`` may be any 3x3 matrix (the pieces Cz, Sz, Kz of Rz(q) are not
-    rotations); corner 0 drops the parent origin (the cos/sin parts of a
-    joint, so the origin is counted once).
-    """
+def homogeneous(rotation: np.ndarray, translation: np.ndarray) -> np.ndarray:
+    """Return the 4x4 transform [[rotation (3, 3), translation (3,)], [0, 1]]."""
     x = np.zeros((4, 4))
-    x[:3, :3] = matrix
+    x[:3, :3] = rotation
     x[:3, 3] = translation
-    x[3, 3] = corner
+    x[3, 3] = 1.0
     return x
 
 
@@ -85,41 +85,48 @@ def _frame_turning_z_onto(axis: np.ndarray) -> np.ndarray:
     return np.stack([x, np.cross(z, x), z], axis=1)
 
 
-_COS_Z = np.diag([1.0, 1.0, 0.0])
-_SIN_Z = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
-_ONE_Z = np.diag([0.0, 0.0, 1.0])
+JOINT_ROWS = 5
+"""Rows of a joint's frame J in ``joint_rows``: its x, y, z axes, origin, and x once more."""
 
 
-def joint_rows(origin: np.ndarray, axis: np.ndarray, revolute: bool) -> np.ndarray:
+def joint_rows(origin: np.ndarray, axis: np.ndarray) -> tuple[np.ndarray, np.ndarray | None]:
     """
-    (12, 4) map of a parent pose to [cos part (3), sin part (3), constant part (4), axis, origin].
+    Return the map (5, 4) of a parent pose onto joint frame J = parent * origin * Q, and Q's undo.
 
-    With y = rows @ parent, both (4, 3B) views: the child pose is the constant
-    part y[6:10] with cos(q) y[0:3] + sin(q) y[3:6] added to its axes
-    (revolute), or q y[10] added to its origin (prismatic: a translation along
-    the axis). y[10] is the world joint axis, y[11] a point on it (the joint
-    origin), both (3, B) in the base frame.
+    With y = rows @ parent, both as (., 3B) views: y[0:4] is pose(J), y[4]
+    a copy of its x axis (the rotation by q needs the old x once x is
+    overwritten). The undo (4, 4) maps pose(J Rz(q)) onto the child frame's
+    pose, pose(J Rz(q) Q^T); None where the axis is z (Q = I).
     """
     turn = _frame_turning_z_onto(axis)
     to_joint = homogeneous(origin[:3, :3] @ turn, origin[:3, 3])
-    if revolute:
-        cos = (to_joint @ homogeneous(_COS_Z @ turn.T, np.zeros(3), 0.0)).T[:3]
-        sin = (to_joint @ homogeneous(_SIN_Z @ turn.T, np.zeros(3), 0.0)).T[:3]
-        constant = (to_joint @ homogeneous(_ONE_Z @ turn.T, np.zeros(3))).T
-    else:
-        cos = sin = np.zeros((3, 4))
-        constant = (to_joint @ homogeneous(turn.T, np.zeros(3))).T
-    return np.concatenate([cos, sin, constant, to_joint.T[2:4]])
+    undo = None if np.allclose(turn, np.eye(3)) else homogeneous(turn.T, np.zeros(3)).T
+    return np.concatenate([to_joint.T, to_joint.T[:1]]), undo
+
+
+def cos_sin(angles: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """
+    Return cos and sin of angles (any shape), on the angles' device.
+
+    On the CPU numpy's float32 sine and cosine are 2.5-3x faster than torch's
+    (42,000 angles: 30 against 80-90 us each, measured on the 2-core AMD EPYC
+    of docs/compute.md), so CPU tensors outside autograd go through numpy.
+    """
+    if angles.device.type != 'cpu' or angles.requires_grad:
+        return torch.cos(angles), torch.sin(angles)
+    values = angles.numpy()
+    return torch.from_numpy(np.cos(values)), torch.from_numpy(np.sin(values))
 
 
 @dataclass
 class FramePoses:
     """
-    Moving-frame poses of a batch, stored by columns, batch last (contiguous).
+    Moving-frame poses of a batch, stored by columns, batch last.
 
-    pose: list of F tensors (4, 3, B) (frame 0 = root; see the module
-    docstring); axis: (3, n, B) world joint axes; joint_origin: (3, n, B)
-    points on the joint axes (base frame, m). Batch-last storage keeps every
+    pose: list of F contiguous tensors (4, 3, B) (frame 0 = root; see the
+    module docstring); axis: (3, n, B) world joint axes; joint_origin: (3, n,
+    B) points on the joint axes (base frame, m); both are views of the joint
+    frames Kinematics.frames computes. Batch-last storage keeps every
     elementwise operation on contiguous rows of length B, which is what makes
     CPU evaluation fast.
     """
@@ -159,8 +166,9 @@ class Kinematics:
         self.dtype = dtype
         self._parent = [joint.parent_frame for joint in tree.joints]
         self._revolute = [joint.kind == 'revolute' for joint in tree.joints]
-        rows = [joint_rows(j.origin, j.axis, rev) for j, rev in zip(tree.joints, self._revolute)]
+        rows, undo = zip(*(joint_rows(joint.origin, joint.axis) for joint in tree.joints))
         self._rows = [self.tensor(r) for r in rows]
+        self._undo = [None if u is None else self.tensor(u) for u in undo]
         # Joints on the root frame: their parent pose is the identity, so the map is constant.
         self._root_value = [self.tensor(r @ IDENTITY_POSE)[..., None] for r in rows]
         self._identity = self.tensor(IDENTITY_POSE)[..., None]
@@ -176,26 +184,30 @@ class Kinematics:
         """Poses of all moving frames for q (B, n)."""
         batch = q.shape[0]
         q_rows = q.t().contiguous()
-        cos, sin = torch.cos(q_rows), torch.sin(q_rows)
+        cos, sin = cos_sin(q_rows)
+        minus_sin = sin.neg()
         poses = [self._identity.expand(4, 3, batch)]
-        axis = torch.empty(3, self.dof, batch, dtype=self.dtype, device=self.device)
-        origin = torch.empty_like(axis)
-        for i in range(self.dof):
+        # Every joint frame J (joint_rows), turned by q in place: axis and origin stay views.
+        joints = torch.empty(self.dof, JOINT_ROWS, 3, batch, dtype=self.dtype, device=self.device)
+        angles = zip(q_rows.unbind(), cos.unbind(), sin.unbind(), minus_sin.unbind())
+        for i, (joint, angle) in enumerate(zip(joints.unbind(), angles)):
+            q_i, cos_i, sin_i, minus_sin_i = angle
             parent = self._parent[i]
             if parent == 0:
-                y = self._root_value[i]
-                pose = y[6:10].expand(4, 3, batch).clone()
+                joint.copy_(self._root_value[i].expand(JOINT_ROWS, 3, batch))
             else:
-                y = (self._rows[i] @ poses[parent].view(4, -1)).view(12, 3, batch)
-                pose = y[6:10]
+                torch.mm(self._rows[i], poses[parent].view(4, -1), out=joint.view(JOINT_ROWS, -1))
+            x, y, z, origin, old_x = joint.unbind()
             if self._revolute[i]:
-                pose[:3].addcmul_(y[0:3], cos[i]).addcmul_(y[3:6], sin[i])
+                x.mul_(cos_i).addcmul_(y, sin_i)
+                y.mul_(cos_i).addcmul_(old_x, minus_sin_i)
             else:
-                pose[3].addcmul_(y[10], q_rows[i])
+                origin.addcmul_(z, q_i)
+            pose = joint[:4]
+            if self._undo[i] is not None:
+                pose = (self._undo[i] @ pose.reshape(4, -1)).view(4, 3, batch)
             poses.append(pose)
-            axis[:, i] = y[10]
-            origin[:, i] = y[11]
-        return FramePoses(poses, axis, origin)
+        return FramePoses(poses, joints[:, 2].transpose(0, 1), joints[:, 3].transpose(0, 1))
 
 
 class LinkPose:
@@ -213,21 +225,21 @@ class LinkPose:
         self._frame = tree.link_frame[link]
         on_path = tree.frame_ancestors(self._frame)
         self._joints = [(i, joint.parent_frame, joint.kind == 'revolute',
-                         joint_rows(joint.origin, joint.axis, joint.kind == 'revolute'))
+                         *joint_rows(joint.origin, joint.axis))
                         for i, joint in enumerate(tree.joints) if i + 1 in on_path]
         self._offset_t = tree.link_offset[link].T
 
     def __call__(self, q) -> tuple[np.ndarray, np.ndarray]:
         """Return the link's rotation (3, 3) and position (3,) m, base frame, at q (n,) rad."""
         poses = {0: IDENTITY_POSE}
-        for i, parent, revolute, rows in self._joints:
-            y = rows @ poses[parent]
-            pose = y[6:10]
+        for i, parent, revolute, rows, undo in self._joints:
+            x, y, z, origin, _ = rows @ poses[parent]
             if revolute:
-                pose[:3] += np.cos(q[i]) * y[0:3] + np.sin(q[i]) * y[3:6]
+                x, y = np.cos(q[i]) * x + np.sin(q[i]) * y, np.cos(q[i]) * y - np.sin(q[i]) * x
             else:
-                pose[3] += q[i] * y[10]
-            poses[i + 1] = pose
+                origin = origin + q[i] * z
+            pose = np.stack([x, y, z, origin])
+            poses[i + 1] = pose if undo is None else undo @ pose
         pose = self._offset_t @ poses[self._frame]
         return pose[:3].T, pose[3]
 

@@ -47,11 +47,12 @@ class CheckedRollout:
         return self.q.shape[0], self.q.shape[1]
 
 
-def lever_arms(kinematics: RobotKinematics) -> tuple[np.ndarray, np.ndarray]:
+def _sphere_levers(kinematics: RobotKinematics):
     """
-    Return the sphere levers (n, S) and the self-collision levers (n,), m per rad.
+    Return the sphere levers (n, S) m per rad and which joints move each sphere (n, S).
 
-    The distance between consecutive joint origins along the chain and from
+    Also the joint origins (n, 3) and sphere centres (S, 3) at the ready pose
+    (m), base frame. The distance between consecutive joint origins along the chain and from
     the last joint to a sphere centre does not depend on q for revolute
     joints, so one configuration gives the bound for all.
     """
@@ -76,10 +77,37 @@ def lever_arms(kinematics: RobotKinematics) -> tuple[np.ndarray, np.ndarray]:
         if joints:
             levers[joints[0], s] = reach
         moves[joints, s] = True
-    first, second, _ = model.spheres.self_collision_sphere_pairs()
+    return levers, moves, origins, centres
+
+
+def lever_arms(kinematics: RobotKinematics) -> tuple[np.ndarray, np.ndarray]:
+    """Return the sphere levers (n, S) and the self-collision levers (n,), m per rad."""
+    levers, moves, _, _ = _sphere_levers(kinematics)
+    first, second, _ = kinematics.model.spheres.self_collision_sphere_pairs()
     relative = moves[:, first] != moves[:, second]
     pair_levers = np.where(relative, np.maximum(levers[:, first], levers[:, second]), 0.0)
     return levers, pair_levers.max(axis=1, initial=0.0)
+
+
+def sphere_reach(kinematics: RobotKinematics) -> tuple[np.ndarray, np.ndarray]:
+    """
+    Return a fixed point (S, 3) m per sphere and how far (S,) m its centre can get from it.
+
+    The point (base frame) is the origin of the first joint that moves the sphere, which
+    stays put when that joint hangs off the root frame; the reach is the
+    sphere's lever about that joint. A sphere that no joint moves is at its
+    own centre, reach 0; one whose first joint hangs off a moving frame can
+    be anywhere (reach inf).
+    """
+    levers, moves, origins, centres = _sphere_levers(kinematics)
+    joints = kinematics.model.tree.joints
+    anchors, reach = centres.copy(), np.zeros(len(centres))
+    for s in range(len(centres)):
+        if moves[:, s].any():
+            first = int(np.argmax(moves[:, s]))
+            anchors[s] = origins[first]
+            reach[s] = levers[first, s] if joints[first].parent_frame == 0 else np.inf
+    return anchors, reach
 
 
 class CollisionSteps:

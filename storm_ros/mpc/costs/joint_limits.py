@@ -23,6 +23,7 @@ keeps the arm inside the limits that the metrics count.
 from dataclasses import dataclass
 
 from storm_ros.mpc.costs.term import CostTerm
+from storm_ros.mpc.rollout import integrate
 from storm_ros.settings import setting
 import torch
 
@@ -87,10 +88,12 @@ class JointLimitCost(CostTerm):
 
     def warm_up_inputs(self, batch: int) -> tuple:
         """Return the kernel's arguments for ``batch`` rollouts of 2 steps."""
-        q, qd = (torch.zeros(batch, 2, len(self._lower), dtype=self.dtype, device=self.device)
-                 for _ in range(2))
+        # From integrate itself: compiled code guards on its batch-last layout.
+        zero = torch.zeros(len(self._lower), dtype=self.dtype, device=self.device)
+        rollout = integrate(zero, zero, zero.expand(batch, 2, -1), zero[:2])
         s = self.settings
-        return q, qd, self._lower, self._upper, self._velocity, s.margin, s.back_off
+        return (rollout.q, rollout.qd, self._lower, self._upper, self._velocity, s.margin,
+                s.back_off)
 
     def __call__(self, rollout) -> torch.Tensor:
         """Return the weighted joint-limit cost (K, H) of a Rollout."""

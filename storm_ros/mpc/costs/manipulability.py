@@ -72,21 +72,23 @@ class ManipulabilityCost(CostTerm):
 
     def __init__(self, settings: ManipulabilitySettings, kinematics):
         super().__init__(settings, kinematics)
+        self._kinematics = kinematics
         self._turning, self._sliding = kinematics.ee_turning, kinematics.ee_sliding
 
     def warm_up_inputs(self, batch: int) -> tuple:
         """Return the kernel's arguments for ``batch`` configurations (see ``__call__``)."""
-        n = len(self._turning)
-        axis, origin = (torch.zeros(3, n, batch, dtype=self.dtype, device=self.device)
-                        for _ in range(2))
-        ee_pose = torch.zeros(12, batch, dtype=self.dtype, device=self.device)
-        return axis, origin, ee_pose[9:], self._turning, self._sliding
+        # From the kinematics itself: compiled code guards on the views' strides.
+        q = torch.zeros(batch, len(self._turning), dtype=self.dtype, device=self.device)
+        return self._arguments(self._kinematics(q, jacobian=False, spheres=False))
+
+    def _arguments(self, result) -> tuple:
+        """Return the kernel's arguments for a KinematicsResult."""
+        ee_rows = result.ee_pose12.t()  # (12, B) storage
+        return (result.frames.axis, result.frames.joint_origin, ee_rows[9:], self._turning,
+                self._sliding)
 
     def __call__(self, rollout) -> torch.Tensor:
         """Return the weighted manipulability cost (K, H) of a Rollout."""
         s = self.settings
-        result = rollout.kinematics
-        ee_rows = result.ee_pose12.t()  # (12, B) storage
-        m = self.kernel(result.frames.axis, result.frames.joint_origin, ee_rows[9:],
-                        self._turning, self._sliding)
+        m = self.kernel(*self._arguments(rollout.kinematics))
         return s.weight * manipulability_cost(m, s.threshold).view(*rollout.shape)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from storm_ros.collision.scene_grid import DistanceGrid, FAR, nearest_voxel_distance
+from storm_ros.mpc.costs.collision_steps import sphere_reach
 from storm_ros.mpc.costs.term import CostTerm
 from storm_ros.settings import setting
 import torch
@@ -57,6 +58,10 @@ class SceneCollisionCost(CostTerm):
         # of the checked spheres is needed per query.
         self._radius = torch.where(torch.as_tensor(ignored, device=self.device),
                                    -FAR, kinematics.sphere_radius)
+        self._anchors, reach = sphere_reach(kinematics)
+        # How far from its anchor (m) a sphere's surface can get; an ignored one reaches nothing.
+        self._reach = np.where(ignored, -np.inf, reach + kinematics.model.spheres.radius)
+        self._slack = np.full(len(reach), -np.inf)  # m per sphere (set_grid); no grid yet
         self.grid = None
 
     @property
@@ -95,6 +100,27 @@ class SceneCollisionCost(CostTerm):
         self._last_column = self._last_index.view(1, 3, 1)
         self._stride_column = torch.as_tensor(self._strides, device=self.device,
                                               dtype=self.dtype).view(1, 3, 1)
+        occupied = grid.lower + (np.argwhere(grid.distances == 0) + 0.5) * grid.resolution
+        self._slack = np.full(len(self._anchors), np.inf)
+        for anchor in np.unique(self._anchors, axis=0) if len(occupied) else ():
+            same = np.all(self._anchors == anchor, axis=1)
+            nearest = np.linalg.norm(occupied - anchor, axis=1).min()
+            # A lookup reads at most a voxel diagonal from the centre (trilinear: its corners).
+            self._slack[same] = nearest - self._reach[same] - np.sqrt(3.0) * grid.resolution
+
+    def checked_spheres(self) -> slice:
+        """
+        Return the spheres (a slice of the sphere list) that can reach the scene's occupied voxels.
+
+        A sphere whose centre stays within its reach of a fixed point
+        (storm_ros.mpc.costs.collision_steps.sphere_reach) and whose radius
+        + margin + reach falls short of the nearest occupied voxel by more
+        than a lookup's error never collides in any configuration, so it is
+        not looked up. The spheres are ordered root to tip, so those left
+        are the tail from the first that can reach: a view, no copy.
+        """
+        can_reach = self._slack < self.settings.margin
+        return slice(int(np.argmax(can_reach)) if can_reach.any() else len(can_reach), None)
 
     def distance(self, centers: torch.Tensor) -> torch.Tensor:
         """Look up the grid at sphere centres (B, S, 3) m; return distances (B, S) m."""
@@ -130,17 +156,24 @@ class SceneCollisionCost(CostTerm):
 
     def penetration(self, centers: torch.Tensor, inflation=0.0) -> torch.Tensor:
         """
-        Return r + margin + inflation - distance (B, S) per sphere, m (> 0: collision).
+        Return r + margin + inflation - distance (B, S') m of ``checked_spheres`` (> 0: contact).
 
-        inflation: a swept margin (B, S) m, or a scalar (then the sum over the
-        radii is an (S,) sum and the (B, S) result is made in one pass).
+        centers (B, S, 3) m of every sphere; inflation: a swept margin (B, S)
+        m, or a scalar (then the sum over the radii is an (S',) sum and the
+        (B, S') result is made in one pass).
         """
-        return (self._radius + self.settings.margin + inflation) - self.distance(centers)
+        spheres = self.checked_spheres()
+        if not isinstance(inflation, float) and inflation.dim():
+            inflation = inflation[:, spheres]
+        return ((self._radius[spheres] + self.settings.margin + inflation)
+                - self.distance(centers[:, spheres]))
 
     def __call__(self, checked) -> torch.Tensor:
         """Return the weighted cost (K, C) of the checked steps of a rollout (a CheckedRollout)."""
         k, h = checked.shape
         depth = self.penetration(checked.kinematics.sphere_centers, checked.sphere_inflation)
+        if not depth.shape[-1]:  # no sphere can reach the scene
+            return torch.zeros(k, h, dtype=self.dtype, device=self.device)
         if self.settings.mode == 'binary':  # a max, not any() of a comparison: 8x faster here
             cost = (depth.amax(-1) > 0).to(self.dtype)
         else:

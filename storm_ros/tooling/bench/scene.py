@@ -56,6 +56,6 @@ def run(args) -> None:
         cost.set_grid(grid)
         timings[interpolation] = measure(lambda: cost.penetration(centres), args.repeats)
         spheres = cost.penetration(centres[:1]).shape[1]
-        print(f'query {args.batch} configurations x {spheres} spheres, '
-              f'{interpolation:9s}: {timings[interpolation]}')
+        print(f'query {args.batch} configurations x {spheres} spheres (of {centres.shape[1]}: '
+              f'the others cannot reach the scene), {interpolation:9s}: {timings[interpolation]}')
     print(f'trilinear / nearest: {ratio(timings["trilinear"], timings["nearest"]):.1f}x')
