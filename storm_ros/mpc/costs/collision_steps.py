@@ -52,9 +52,9 @@ def _sphere_levers(kinematics: RobotKinematics):
     Return the sphere levers (n, S) m per rad and which joints move each sphere (n, S).
 
     Also the joint origins (n, 3) and sphere centres (S, 3) at the ready pose
-    (m), base frame. The distance between consecutive joint origins along the chain and from
-    the last joint to a sphere centre does not depend on q for revolute
-    joints, so one configuration gives the bound for all.
+    (m, base frame). The distance between consecutive joint origins along the
+    chain and from the last joint to a sphere centre does not depend on q for
+    revolute joints, so one configuration gives the bound for all.
     """
     model = kinematics.model
     tree = model.tree
@@ -93,9 +93,9 @@ def sphere_reach(kinematics: RobotKinematics) -> tuple[np.ndarray, np.ndarray]:
     """
     Return a fixed point (S, 3) m per sphere and how far (S,) m its centre can get from it.
 
-    The point (base frame) is the origin of the first joint that moves the sphere, which
-    stays put when that joint hangs off the root frame; the reach is the
-    sphere's lever about that joint. A sphere that no joint moves is at its
+    The point (base frame) is the origin of the first joint that moves the
+    sphere, which stays put when that joint hangs off the root frame; the
+    reach is the sphere's lever about that joint. A sphere that no joint moves is at its
     own centre, reach 0; one whose first joint hangs off a moving frame can
     be anywhere (reach inf).
     """
