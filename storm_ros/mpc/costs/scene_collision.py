@@ -163,7 +163,7 @@ class SceneCollisionCost(CostTerm):
         (B, S') result is made in one pass).
         """
         spheres = self.checked_spheres()
-        if not isinstance(inflation, float) and inflation.dim():
+        if torch.is_tensor(inflation) and inflation.dim():
             inflation = inflation[:, spheres]
         return ((self._radius[spheres] + self.settings.margin + inflation)
                 - self.distance(centers[:, spheres]))
