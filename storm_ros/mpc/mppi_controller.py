@@ -123,7 +123,6 @@ class MPPIController:
                                settings.max_dt)
         self.dt = self.dt64.to(self.device, self.dtype)
         self._step_starts = start_times(self.dt64).to(self.device, self.dtype)
-        self._dt_column = self.dt64.numpy()[:, None]  # (H, 1) s, for the plan's integration
         self._step_ends = torch.cumsum(self.dt64, 0).numpy()
         self._discounts = settings.discount ** torch.arange(
             settings.horizon, dtype=self.dtype, device=self.device)
@@ -277,24 +276,18 @@ class MPPIController:
 
     def _plan(self, state: RobotState, t: float, rollout: Rollout, terms, total,
               best: int) -> Plan:
-        """
-        Return the Plan of a step.
-
-        The mean's states are integrated as ``integrate`` does, in float64
-        numpy: on a few (H, n) arrays that is cheaper than torch's calls.
-        """
+        """Return the Plan of a step; the mean's states integrated in float64 on the CPU."""
         k, h = rollout.shape
         q, qd = np.array(state.q, float), np.array(state.qd, float)
-        mean_qdd = self.mean.cpu().numpy().astype(float)
-        dt = self._dt_column
-        mean_qd = qd + np.cumsum(mean_qdd * dt, axis=0)
+        mean_qdd = self.mean.cpu().double()
+        mean = integrate(torch.from_numpy(q), torch.from_numpy(qd), mean_qdd[None], self.dt64)
         cheapest = torch.topk(total, min(BEST_ROLLOUTS, k), largest=False).indices
         ee = rollout.kinematics.ee_pose12.view(k, h, 12)[cheapest, :, 9:]
         best_costs = torch.stack([term[best] for term in terms.values()]).sum(1).tolist()
         ee_position, ee_quaternion = self.robot.ee_pose(q)
         return Plan(
             time=t, q=q, qd=qd, ee_position=ee_position, ee_quaternion=ee_quaternion,
-            qdd=mean_qdd[0], step_times=self._step_ends,
-            mean_q=q + np.cumsum(mean_qd * dt, axis=0), mean_qd=mean_qd, mean_qdd=mean_qdd,
+            qdd=mean_qdd[0].numpy(), step_times=self._step_ends, mean_q=mean.q[0].numpy(),
+            mean_qd=mean.qd[0].numpy(), mean_qdd=mean_qdd.numpy(),
             best_ee_positions=ee.cpu().numpy().astype(float),
             costs=dict(zip(terms, best_costs)), total_cost=float(total[best]))
