@@ -235,7 +235,8 @@ class LinkPose:
         for i, parent, revolute, rows, undo in self._joints:
             x, y, z, origin, _ = rows @ poses[parent]
             if revolute:
-                x, y = np.cos(q[i]) * x + np.sin(q[i]) * y, np.cos(q[i]) * y - np.sin(q[i]) * x
+                cos, sin = np.cos(q[i]), np.sin(q[i])
+                x, y = cos * x + sin * y, cos * y - sin * x
             else:
                 origin = origin + q[i] * z
             pose = np.stack([x, y, z, origin])
