@@ -7,6 +7,7 @@ import pytest
 from storm_ros.control.reference import followed, integrate_followed, JointCommand
 from storm_ros.control.torque_law import (
     ACCEPTED, BRAKING, ControllerSettings, HOLDING, REJECTED, STALE, TorqueController, TRACKING)
+from storm_ros.mpc.mppi_controller import Plan
 from storm_ros.sim.simulated_cell import file_settings, SimulatedCell
 
 SETTINGS = file_settings(ControllerSettings, 'controller.')
@@ -152,3 +153,26 @@ def test_lockstep_latency_delivers_commands_later(robot):
         assert cell.controller.state == HOLDING
     cell.step()
     assert cell.controller.state == TRACKING and cell.counters[ACCEPTED] == 1
+
+
+def test_a_plan_as_a_trajectory_has_no_step_at_its_knots():
+    """Plan.trajectory: point 0 at the plan's state, the mean's velocities at the knots."""
+    rng = np.random.default_rng(3)
+    n, h = 7, 6
+    step_times = np.cumsum(rng.uniform(0.01, 0.1, size=h))
+    plan = Plan(time=2.0, q=rng.normal(size=n), qd=rng.normal(size=n), qdd=rng.normal(size=n),
+                ee_position=np.zeros(3), ee_quaternion=np.array([0.0, 0.0, 0.0, 1.0]),
+                step_times=step_times, mean_q=rng.normal(size=(h, n)),
+                mean_qd=rng.normal(size=(h, n)), mean_qdd=rng.normal(size=(h, n)),
+                best_ee_positions=np.zeros((1, h, 3)), costs={}, total_cost=0.0)
+    command = plan.command(1.99)
+    times, position, velocity, acceleration = plan.trajectory()
+    np.testing.assert_allclose(times, np.concatenate([[2.0], 2.0 + step_times]))
+    np.testing.assert_array_equal(position[0], plan.q)
+    np.testing.assert_array_equal(velocity, np.vstack([plan.qd, plan.mean_qd]))
+    np.testing.assert_array_equal(acceleration[:h], plan.mean_qdd)
+    for knot, (q, qd) in enumerate(zip(position[1:], velocity[1:]), start=1):
+        q_before, _, qdd_before = command.desired(times[knot] - 1e-7)
+        np.testing.assert_allclose(q_before, q, atol=1e-6)
+        np.testing.assert_array_equal(qdd_before, plan.mean_qdd[knot - 1])
+        assert np.allclose(command.desired(times[knot])[:2], (q, qd), atol=1e-12)

@@ -75,24 +75,43 @@ class Plan:
     restarted: bool = field(default=False, kw_only=True)
     holding: bool = field(default=False, kw_only=True)
 
+    def trajectory(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """
+        Return the plan as the trajectory the torque controller follows, unchecked.
+
+        times (H + 1,) s, when each point is due; position, velocity,
+        acceleration (H + 1, n). Point 0 is (q, qd) at ``time``, point k the
+        mean state at the end of step k, each with the acceleration of the step
+        that starts there (the last one's repeated). The positions are
+        integrated at constant acceleration, as the controller samples them:
+        the rollout's semi-implicit Euler puts each knot a further qdd dt^2 / 2
+        along (velocities agree), which would leave a step at every knot.
+        """
+        h, n = self.mean_qd.shape
+        times = np.empty(h + 1)
+        times[0] = 0.0
+        times[1:] = self.step_times
+        dt = np.diff(times)[:, None]
+        times += self.time
+        velocity = np.empty((h + 1, n))
+        velocity[0] = self.qd
+        velocity[1:] = self.mean_qd
+        acceleration = np.empty((h + 1, n))
+        acceleration[:h] = self.mean_qdd
+        acceleration[h] = self.mean_qdd[-1]
+        position = np.empty((h + 1, n))
+        position[0] = 0.0
+        np.cumsum((velocity[:h] + 0.5 * dt * self.mean_qdd) * dt, axis=0, out=position[1:])
+        position += self.q
+        return times, position, velocity, acceleration
+
     def command(self, stamp: float) -> JointCommand:
         """
-        Return the plan as the trajectory the torque controller follows.
+        Return ``trajectory()`` as a checked JointCommand.
 
         stamp: the time (s) of the state the plan came from (<= ``time``).
-        Point 0 is (q, qd) at ``time``, point k the mean state at the end of
-        step k, each with the acceleration of the step that starts there (the
-        last one's repeated). The positions are integrated at constant
-        acceleration, as the controller samples them: the rollout's
-        semi-implicit Euler puts each knot a further qdd dt^2 / 2 along
-        (velocities agree), which would leave a step at every knot.
         """
-        times = self.time + np.concatenate([[0.0], self.step_times])
-        dt = np.diff(times)[:, None]
-        velocity = np.vstack([self.qd, self.mean_qd])
-        acceleration = np.vstack([self.mean_qdd, self.mean_qdd[-1:]])
-        moves = (velocity[:-1] + 0.5 * acceleration[:-1] * dt) * dt
-        position = self.q + np.vstack([np.zeros_like(self.q), np.cumsum(moves, axis=0)])
+        times, position, velocity, acceleration = self.trajectory()
         return JointCommand(stamp, position, velocity, acceleration, times)
 
 

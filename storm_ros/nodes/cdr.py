@@ -17,6 +17,7 @@ elements. Both byte orders are read, little-endian is written. Anything else
 """
 
 from dataclasses import dataclass
+import functools
 import struct
 
 import numpy as np
@@ -403,8 +404,7 @@ def encode_trajectory(stamp: float, names, times, position, velocity, accelerati
     """
     writer = CdrWriter()
     writer.time(stamp)
-    writer.string(frame_id)
-    writer.strings(names)
+    writer.raw(_trajectory_header(frame_id, tuple(names)))
     writer.uint32(len(times))
     if len(times):
         writer.doubles(position[0])
@@ -420,6 +420,22 @@ def encode_trajectory(stamp: float, names, times, position, velocity, accelerati
         records['sec'], records['nanosec'] = np.divmod(nanoseconds, 1_000_000_000)
         writer.raw(records.tobytes())
     return writer.data()
+
+
+@functools.lru_cache(maxsize=16)
+def _trajectory_header(frame_id: str, names: tuple[str, ...]) -> bytes:
+    """
+    Return a JointTrajectory's bytes between its stamp and its point count.
+
+    The frame and the joint names repeat in every plan; the bytes after the
+    stamp start at one offset, so their alignment is the same every time.
+    """
+    writer = CdrWriter()
+    writer.time(0.0)
+    start = len(writer.data())
+    writer.string(frame_id)
+    writer.strings(names)
+    return writer.data()[start:]
 
 
 def encode_pose_stamped(stamp: float, frame_id: str, position, quaternion) -> bytes:

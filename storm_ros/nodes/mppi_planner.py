@@ -62,13 +62,13 @@ from storm_ros.mpc.scene_schedule import SceneSchedule
 from storm_ros.mpc.stale_state import StaleStateWatch
 from storm_ros.mpc.tick_schedule import OFF_TICK_WAIT, PLAN, RESEND, TickSchedule
 from storm_ros.mpc.worker import PlannerWorker
-from storm_ros.nodes.cdr import encode_pose_stamped, JointStateDecoder
+from storm_ros.nodes.cdr import encode_pose_stamped, encode_trajectory, JointStateDecoder
 from storm_ros.nodes.clock_reset import on_clock_reset
 from storm_ros.nodes.diagnostics import FaultReporter, median_and_p95
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import (
-    arrays_to_pose, cloud_to_xyz, command_to_cdr, joint_state_arrays,
-    pose_to_arrays, seconds_to_stamp, stamp_to_seconds)
+    arrays_to_pose, cloud_to_xyz, joint_state_arrays, pose_to_arrays, seconds_to_stamp,
+    stamp_to_seconds)
 from storm_ros.nodes.parameters import SettingsParameters
 from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
 from storm_ros.robot.kinematics import LinkPose
@@ -461,9 +461,14 @@ class MPPIPlannerNode(Node):
             self.marker_publisher.publish(self._markers(plan, seconds_to_stamp(plan.time)))
 
     def _command(self, plan) -> bytes:
-        """Return the CDR bytes of the plan's JointTrajectory."""
-        return command_to_cdr(plan.command(plan.state_stamp), self.names,
-                              self.options.current.base_frame)
+        """
+        Return the CDR bytes of the plan's JointTrajectory.
+
+        Encoded from the unchecked trajectory: the worker checked it as a
+        JointCommand already (Planner.sent), and the receivers check it again.
+        """
+        return encode_trajectory(plan.state_stamp, self.names, *plan.trajectory(),
+                                 frame_id=self.options.current.base_frame)
 
     def _markers(self, plan, stamp) -> MarkerArray:
         frame = self.options.current.base_frame
