@@ -6,7 +6,9 @@ An rclpy node in its own context (spun on a background thread) that listens to
 /goal_pose. Used by scripts/demo, the closed-loop cell tests and the loop
 benchmark, so it keeps its own load small (it shares the cores with the cell
 it measures): rclpy's EventsExecutor, and commands and poses kept as their
-CDR bytes until asked for (clearance too is computed then). Clearance is the
+CDR bytes until asked for (clearance too is computed then). Without
+``motion`` it hears neither poses nor commands (the loop benchmark reads the
+controller's own command counter instead). Clearance is the
 smallest signed distance between the robot's collision spheres (all links but
 the fixed base) and the scene's obstacles, evaluated at every commanded
 state (moving obstacles where they were at its stamp: their script restarts at
@@ -34,6 +36,7 @@ from std_srvs.srv import Trigger
 from storm_ros import status_keys, topics
 from storm_ros.bag.reaching_metrics import goal_errors
 from storm_ros.collision.clearance import Clearance
+from storm_ros.control.torque_law import ACCEPTED
 from storm_ros.nodes.diagnostics import SILENT_KEY
 from storm_ros.nodes.launch import SPIN_TIMEOUT
 from storm_ros.nodes.messages import (
@@ -54,7 +57,16 @@ its tick and acts at the same tick in every run (storm_ros.mpc.goal.GoalSchedule
 class CellMonitor:
     """An observer and goal sender for a cell in ROS domain ``domain_id``."""
 
-    def __init__(self, domain_id: int, scene: Scene | None = None):
+    def __init__(self, domain_id: int, scene: Scene | None = None, motion: bool = True):
+        """
+        Join ROS domain ``domain_id``; ``scene``: the obstacles of the clearance.
+
+        motion: subscribe to /storm/ee_pose and /storm/command (``ee_pose``,
+        ``commands``, the clearance and the goal errors need them). Without,
+        the monitor takes 2-3 points of a core less (docs/realtime.md) and is
+        ready once the controller has accepted a command.
+        """
+        self.motion = motion
         self.robot = RobotModel.load()
         self.scene = scene or Scene.load()
         self._clearance_model = Clearance(self.robot, self.scene)
@@ -72,10 +84,11 @@ class CellMonitor:
         rclpy.init(context=self.context, domain_id=domain_id)
         self.node = rclpy.create_node('cell_monitor', context=self.context)
         self.node.create_subscription(Clock, topics.CLOCK, self._on_clock, SENSOR)  # as TimeSource
-        self.node.create_subscription(PoseStamped, topics.EE_POSE, self._on_ee, RELIABLE,
-                                      raw=True)
-        self.node.create_subscription(JointTrajectory, topics.COMMAND, self._on_command,
-                                      RELIABLE, raw=True)
+        if motion:
+            self.node.create_subscription(PoseStamped, topics.EE_POSE, self._on_ee, RELIABLE,
+                                          raw=True)
+            self.node.create_subscription(JointTrajectory, topics.COMMAND, self._on_command,
+                                          RELIABLE, raw=True)
         self.node.create_subscription(DiagnosticArray, topics.DIAGNOSTICS, self._on_diagnostics,
                                       RELIABLE)
         self.node.create_subscription(Header, topics.RESETS, self._on_reset, LATCHED)
@@ -162,16 +175,33 @@ class CellMonitor:
         """
         Wait until the planner publishes end-effector poses (and every node lives).
 
+        Without ``motion``: until the controller reports an accepted command.
         With a bag_recorder in the cell, also until it has subscribed to the goals.
         """
         goal_subscribers = 2 if cell is not None and 'bag_recorder' in cell.processes else 1
 
+        def planning() -> bool:
+            if self.motion:
+                return self.ee_pose() is not None
+            return self.accepted_commands(-float('inf')) is not None
+
         def ready():
             if cell is not None and cell.dead():
                 raise RuntimeError(f'cell nodes exited: {cell.dead()} (logs: {cell.log_dir})')
-            return (self.ee_pose() is not None
-                    and self.subscribers(topics.GOAL) >= goal_subscribers)
+            return planning() and self.subscribers(topics.GOAL) >= goal_subscribers
         self.wait_for(ready, timeout, 'the planner to start')
+
+    def accepted_commands(self, after: float) -> tuple[float, int] | None:
+        """
+        Return (sim time s, commands accepted so far) of the controller's newest status.
+
+        None unless that status is from sim time ``after`` or later and counts
+        an accepted command.
+        """
+        values = self.status_values(status_keys.SIMULATOR)
+        stamp = float(values.get(status_keys.SIM_TIME, '-inf'))
+        count = int(values.get(status_keys.COMMANDS % ACCEPTED, 0))
+        return (stamp, count) if stamp >= after and count > 0 else None
 
     def scene_clouds(self) -> int:
         """Return how many scene clouds the planner has built a grid from (its diagnostics)."""

@@ -4,18 +4,19 @@ The whole cell in realtime mode: achieved planner rate and command latency.
 Starts the four nodes (torque_controller realtime), keeps the arm moving
 between two goals, and for each particle count (set live with a parameter
 client, as ``ros2 param set`` would) measures over a window of sim time: the
-rate of commands the controller receives, the latency from the state stamp to
-the command's arrival at the controller (median / p95), and the worker's
-compute time; and the CPU share of every process over the window (the
-planner's worker process apart from the rest, the plumbing). Prints the
-largest particle count that sustains the control rate.
+rate of commands the controller accepts (its own counter, between two of its
+status reports), the latency from the state stamp to the command's arrival at
+the controller (median / p95), and the worker's compute time; and the CPU
+share of every process over the window (the planner's worker process apart
+from the rest, the plumbing). Its monitor hears no poses or commands, so the
+measurement takes little of what it measures. Prints the largest particle
+count that sustains the control rate.
 """
 
 import os
 import random
 import time
 
-import numpy as np
 from storm_ros import status_keys
 from storm_ros.mpc.mppi_settings import MPPISettings
 from storm_ros.tooling.bench.cpu import CpuWindow
@@ -42,7 +43,7 @@ def run(args) -> None:
     print(header())
     cell = Cell(domain, lockstep=False, parameters={'mppi_planner': planner},
                 split_cores=args.split_cores)
-    monitor = CellMonitor(domain)
+    monitor = CellMonitor(domain, motion=False)
     period = MPPISettings.defaults().control_period
     goals = load_goals()
     print(f'task: the four cell nodes, realtime, full cost stack, horizon '
@@ -57,15 +58,14 @@ def run(args) -> None:
             assert result.successful, f'num_particles {count} refused: {result.reason}'
             goal = goals[index % len(goals)]
             monitor.send_goal(goal['position'], goal['orientation'])
-            start = monitor.sim_time() + 1.0
-            monitor.wait_for(lambda: monitor.sim_time() >= start, 60.0, 'the window start')
+            after = monitor.sim_time() + 1.0
+            start, first = monitor.wait_for(lambda: monitor.accepted_commands(after), 60.0,
+                                            'the window start')
             cpu.start()
-            monitor.wait_for(lambda: monitor.sim_time() >= start + args.window,
-                             60.0 + 10 * args.window, 'the measuring window')
+            end, last = monitor.wait_for(lambda: monitor.accepted_commands(start + args.window),
+                                         60.0 + 10 * args.window, 'the measuring window')
             shares = cpu.shares()
-            stamps = np.array([t for t, _ in monitor.commands()
-                               if start <= t <= start + args.window])
-            rate = (len(stamps) - 1) / (stamps[-1] - stamps[0]) if len(stamps) > 1 else 0.0
+            rate = (last - first) / (end - start)
             time.sleep(1.5)  # diagnostics are published once per second
             controller = monitor.status_values(status_keys.SIMULATOR)
             planner = monitor.status_values(status_keys.PLANNER)
@@ -74,7 +74,8 @@ def run(args) -> None:
                 for values, key in ((controller, status_keys.COMMAND_LATENCY),
                                     (planner, status_keys.WORKER_STEP),
                                     (controller, status_keys.START_ERROR)))
-            print(f'particles {count:5d}  commands {rate:6.1f} Hz  latency state->controller '
+            print(f'particles {count:5d}  commands accepted {rate:6.1f} Hz  latency '
+                  'state->controller '
                   f'median {latency[0]} ms p95 {latency[1]} ms  worker step median {step[0]} '
                   f'ms p95 {step[1]} ms  real-time factor '
                   f'{controller.get(status_keys.REAL_TIME_FACTOR, "n/a")}  start delay '
