@@ -6,7 +6,9 @@ from conftest import load_test_data
 import numpy as np
 import pytest
 from ros_harness import lockstep_cell
+from storm_ros import topics
 from storm_ros.mpc.mppi_settings import MPPISettings
+from storm_ros.tooling.cell_monitor import CellMonitor
 from storm_ros.tooling.demo import load_goals
 
 PERIOD = MPPISettings.defaults().control_period
@@ -48,16 +50,26 @@ def assert_commands_within_limits(robot, monitor):
 
 def test_reaches_goals_around_the_obstacles(robot, cell):
     running, monitor = cell
-    for goal in load_goals():
-        monitor.send_goal(goal['position'], goal['orientation'])
-        reached = monitor.wait_until_reached(goal, timeout=8.0, position_tolerance=2e-3,
-                                             quaternion_tolerance=0.2)
-        assert reached is not None, shortfall(monitor, goal, 8.0)
-    assert contact_steps(monitor, 'obstacle') == 0
-    assert contact_steps(monitor, 'self') == 0
-    assert int(simulator_values(monitor)['limit_violation_steps']) == 0
-    assert monitor.min_clearance_since(0.0) > 0.0
-    assert_commands_within_limits(robot, monitor)
+    lean = CellMonitor(running.domain_id, motion=False)  # as scripts/bench loop watches
+    try:
+        for goal in load_goals():
+            monitor.send_goal(goal['position'], goal['orientation'])
+            reached = monitor.wait_until_reached(goal, timeout=8.0, position_tolerance=2e-3,
+                                                 quaternion_tolerance=0.2)
+            assert reached is not None, shortfall(monitor, goal, 8.0)
+        assert contact_steps(monitor, 'obstacle') == 0
+        assert contact_steps(monitor, 'self') == 0
+        assert int(simulator_values(monitor)['limit_violation_steps']) == 0
+        assert monitor.min_clearance_since(0.0) > 0.0
+        assert_commands_within_limits(robot, monitor)
+        lean.wait_until_ready(timeout=30.0, cell=running)
+        _, accepted = lean.accepted_commands(0.0)
+        heard = len(monitor.commands())  # later than the status: a few more, in flight
+        assert 0.5 * heard < accepted <= heard + 10
+        assert lean.commands() == [] and lean.ee_pose() is None
+        assert lean.subscribers(topics.COMMAND) == 3  # the controller, the filter, ``monitor``
+    finally:
+        lean.close()
     assert not running.dead()
 
 
