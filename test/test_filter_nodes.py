@@ -12,7 +12,7 @@ from ros_harness import fresh_domain_id, TestPeer as Peer
 from sensor_msgs.msg import JointState, PointCloud2, PointField
 from storm_ros import topics
 from storm_ros.camera_settings import load_camera_settings
-from storm_ros.estimation.predictive_ema import JointStateFilterSettings
+from storm_ros.estimation.predictive_ema import JointStateFilterSettings, PredictiveEmaFilter
 from storm_ros.nodes.messages import cloud_to_xyz, make_joint_state, xyz_to_cloud
 from storm_ros.nodes.qos import LATCHED, RELIABLE, SENSOR
 from storm_ros.tooling.cell_launcher import NodeProcess
@@ -233,14 +233,20 @@ def test_coefficients_are_live_tunable(robot, joint_filter):
     np.testing.assert_allclose(out.velocity, velocity)
 
 
-def test_publish_period_passes_one_state_per_control_period(robot, joint_filter):
-    _, peer, outputs = joint_filter
+def set_filter_parameters(peer, values: dict) -> None:
+    """Set joint_state_filter parameters (float values), as ``ros2 param set`` would."""
     client = AsyncParameterClient(peer.node, 'joint_state_filter')
     assert client.wait_for_services(TIMEOUT)
-    period = JointStateFilterSettings.defaults().publish_period
-    future = client.set_parameters([Parameter('publish_period', Parameter.Type.DOUBLE, period)])
+    future = client.set_parameters([Parameter(name, Parameter.Type.DOUBLE, value)
+                                    for name, value in values.items()])
     peer.wait_for(future.done, TIMEOUT, 'parameter answer')
-    assert future.result().results[0].successful
+    assert all(result.successful for result in future.result().results)
+
+
+def test_publish_period_passes_one_state_per_control_period(robot, joint_filter):
+    _, peer, outputs = joint_filter
+    period = JointStateFilterSettings.defaults().publish_period
+    set_filter_parameters(peer, {'publish_period': period})
     seen = len(outputs.messages)
     q = robot.ready
     for ms in range(70, 100):  # 1 kHz input over three control periods
@@ -249,6 +255,43 @@ def test_publish_period_passes_one_state_per_control_period(robot, joint_filter)
     peer.spin_for(QUIET)
     periods = [round(m.header.stamp.nanosec * 1e-9 // period) for m in outputs.messages[seen:]]
     assert 1 <= len(periods) <= 3 and len(set(periods)) == len(periods), 'one per period'
+
+
+def test_pausing_between_ticks_still_folds_in_every_state(robot, joint_filter):
+    """1 kHz states in real time: the outputs are the core filter's on all of them."""
+    _, peer, outputs = joint_filter
+    settings = JointStateFilterSettings.defaults()
+    assert settings.pause_between_ticks and settings.lockstep_wait == 0
+    set_filter_parameters(peer, {name: getattr(settings, name) for name in (
+        'publish_period', 'position_coefficient', 'velocity_coefficient')})
+    rng = np.random.default_rng(5)
+    start, count = 200_000, 300  # ms: after every earlier state
+    # The first state is far from the estimate, so both filters start from it (a reset).
+    sent = {(100 + ms // 1000, (ms % 1000) * 1_000_000): (
+        robot.ready + 0.5 + 1e-3 * rng.normal(size=robot.dof), 1e-2 * rng.normal(size=robot.dof))
+        for ms in range(start, start + count)}
+    peer.spin_for(1.2)  # a diagnostics status after the earlier tests' states
+
+    def received() -> int:
+        values = diagnostics_values(peer.diagnostics.messages, 'joint_state_filter')
+        return int(values.get('received', 0))
+    before, seen = received(), len(outputs.messages)
+    for ms in range(start, start + count):
+        header_stamp = stamp(ms)
+        peer.states.publish(make_joint_state(robot.joint_names, header_stamp,
+                                             *sent[header_stamp.sec, header_stamp.nanosec]))
+        peer.spin_for(0.001)
+    peer.spin_for(2.0)  # the outputs, and a status after the last state
+    assert received() - before == count, 'every state reached the filter'
+    core = PredictiveEmaFilter(settings, robot.dof)
+    expected = {key: core.update(key[0] + key[1] * 1e-9, q, qd) for key, (q, qd) in sent.items()}
+    published = [m for m in outputs.messages[seen:]
+                 if (m.header.stamp.sec, m.header.stamp.nanosec) in expected]
+    assert len(published) == count // 10  # one per 10 ms period
+    for msg in published:
+        state = expected[msg.header.stamp.sec, msg.header.stamp.nanosec]
+        np.testing.assert_array_equal(msg.position, state.position)
+        np.testing.assert_array_equal(msg.velocity, state.velocity)
 
 
 # pointcloud_filter -------------------------------------------------------------------------

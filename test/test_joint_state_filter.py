@@ -8,6 +8,7 @@ import pytest
 from storm_ros.estimation.filter_accuracy import filter_metrics, lag_steps, minimum_jerk
 from storm_ros.estimation.predictive_ema import (
     JointStateFilterSettings, PredictiveEmaFilter, StampError)
+from storm_ros.estimation.tick_pause import TickPause, WAKE_MARGIN
 
 FIXTURE = DATA / 'joint_state_reaching.npz'
 
@@ -136,3 +137,12 @@ def test_prediction_is_what_removes_the_lag(settings, recording):
     metrics = filter_metrics(silent, settings)
     a_qd = settings.velocity_coefficient
     assert metrics['velocity_lag_filtered_ms'] == pytest.approx((1 - a_qd) / a_qd, abs=1.0)
+
+
+def test_after_a_published_state_the_pause_ends_shortly_before_the_next_is_due():
+    pause = TickPause()
+    assert pause.remaining(5.0) == 0.0  # nothing published yet: listen
+    pause.published(10.0, 0.01)
+    assert pause.remaining(10.0) == pytest.approx(0.01 - WAKE_MARGIN)
+    assert pause.remaining(10.01 - WAKE_MARGIN) == 0.0
+    assert pause.remaining(10.02) == 0.0

@@ -40,6 +40,10 @@ class JointStateFilterSettings:
         'lockstep simulator: filter the states after a published one only once the command '
         'planned from it is in, waiting at most this long (s of wall time; 0: never wait)',
         0.0, 60.0)
+    pause_between_ticks: bool = setting(
+        'after publishing a state (publish_period > 0, lockstep_wait 0), pause until 2 ms '
+        'before the next is due and fold the states between in one burst (less CPU); false: '
+        'each state as it arrives')
 
     @classmethod
     def defaults(cls) -> 'JointStateFilterSettings':

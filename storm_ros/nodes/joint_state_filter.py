@@ -16,8 +16,14 @@ the last output goes out again. With ``lockstep_wait`` (the lockstep cell)
 the states after a published one wait for the command planned from it
 (storm_ros.estimation.lockstep_order). When the clock goes back (the simulator
 restarted) the filter forgets its estimate and command and starts afresh.
-Silence on either input is reported in /diagnostics.
+Silence on either input is reported in /diagnostics. With
+``pause_between_ticks`` (real time) the node sleeps after each published
+state until shortly before the next is due (storm_ros.estimation.tick_pause);
+the states meanwhile wait in the subscription's queue and are filtered in one
+burst.
 """
+
+import time
 
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
@@ -25,13 +31,14 @@ from storm_ros import status_keys, topics
 from storm_ros.estimation.lockstep_order import LockstepOrder
 from storm_ros.estimation.predictive_ema import (
     JointStateFilterSettings, PredictiveEmaFilter, StampError)
+from storm_ros.estimation.tick_pause import TickPause
 from storm_ros.nodes.cdr import JointStateDecoder, JointStateEncoder
 from storm_ros.nodes.clock_reset import on_clock_reset
 from storm_ros.nodes.diagnostics import FaultReporter
 from storm_ros.nodes.launch import run_node
 from storm_ros.nodes.messages import joint_state_arrays, trajectory_to_command
 from storm_ros.nodes.parameters import SettingsParameters
-from storm_ros.nodes.qos import RELIABLE, SENSOR
+from storm_ros.nodes.qos import RELIABLE, SENSOR, SENSOR_QUEUE
 from storm_ros.robot.model import RobotModel
 from storm_ros.sim.pacing import Periodic
 from trajectory_msgs.msg import JointTrajectory
@@ -50,11 +57,12 @@ class JointStateFilterNode(Node):
         self._decode_state = JointStateDecoder()
         self._encode_state = JointStateEncoder(self.names)
         self._order = LockstepOrder(self.parameters.current.lockstep_wait)
+        self._pause = TickPause()
         self._forget()
         self._clock_reset = on_clock_reset(self, lambda *_: self._forget())
         self.publisher = self.create_publisher(JointState, topics.FILTERED_JOINT_STATES, SENSOR)
-        self.create_subscription(JointState, topics.JOINT_STATES, self._on_joint_state, SENSOR,
-                                 raw=True)
+        self.create_subscription(JointState, topics.JOINT_STATES, self._on_joint_state,
+                                 SENSOR_QUEUE, raw=True)
         self.create_subscription(JointTrajectory, topics.COMMAND, self._on_command, RELIABLE,
                                  raw=True)
 
@@ -126,6 +134,13 @@ class JointStateFilterNode(Node):
         self.publisher.publish(self._last_output[1])
         self._order.published(stamp)
         self.reporter.count(status_keys.PUBLISHED)
+        settings = self.filter.settings
+        if settings.pause_between_ticks and settings.lockstep_wait == 0:
+            self._pause.published(time.monotonic(), period)
+
+    def idle_time(self) -> float:
+        """Return how long (s) the spin loop may sleep now (launch.run_node asks)."""
+        return self._pause.remaining(time.monotonic())
 
     def _on_command(self, data: bytes) -> None:
         self.reporter.heard(topics.COMMAND)

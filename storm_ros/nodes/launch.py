@@ -1,5 +1,7 @@
 """``main()`` boilerplate shared by every node: init, spin, clean shutdown on Ctrl-C/SIGTERM."""
 
+import time
+
 import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
@@ -20,7 +22,8 @@ def run_node(node_factory, args=None) -> None:
     the SingleThreadedExecutor (and 47 % for its raw subscriptions), every
     message and timer served. Its ``spin()`` of the pinned rclpy 7.1.6 busy-loops
     and serves nothing, hence the loop. What start-up left alive is frozen out
-    of garbage collection first (``freeze_start_up_objects``).
+    of garbage collection first (``freeze_start_up_objects``). A node with an
+    ``idle_time()`` method (s) has the loop sleep that long between spins.
     """
     rclpy.init(args=args)
     node = None
@@ -29,8 +32,12 @@ def run_node(node_factory, args=None) -> None:
         freeze_start_up_objects()
         executor = EventsExecutor(context=node.context)
         executor.add_node(node)
+        idle_time = getattr(node, 'idle_time', lambda: 0.0)
         while rclpy.ok(context=node.context):
             executor.spin_once(timeout_sec=SPIN_TIMEOUT)
+            pause = idle_time()
+            if pause > 0:
+                time.sleep(pause)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

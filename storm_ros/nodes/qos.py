@@ -1,4 +1,4 @@
-"""The three QoS profiles of the storm_ros topics: sensor streams, reliable, latched."""
+"""The QoS profiles of the storm_ros topics: sensor streams, reliable, latched."""
 
 from rclpy.qos import (
     DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
@@ -6,6 +6,10 @@ from rclpy.qos import (
 SENSOR = QoSProfile(reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST,
                     depth=10)
 """High-rate state streams (joint states, camera clouds): newest wins, no retransmits."""
+
+SENSOR_QUEUE = QoSProfile(reliability=ReliabilityPolicy.BEST_EFFORT,
+                          history=HistoryPolicy.KEEP_LAST, depth=100)
+"""A SENSOR stream read in bursts (joint_state_filter's pauses): 0.1 s of 1 kHz queued."""
 
 RELIABLE = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST,
                       depth=10)
