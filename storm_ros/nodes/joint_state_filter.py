@@ -17,10 +17,10 @@ the states after a published one wait for the command planned from it
 (storm_ros.estimation.lockstep_order). When the clock goes back (the simulator
 restarted) the filter forgets its estimate and command and starts afresh.
 Silence on either input is reported in /diagnostics. With
-``pause_between_ticks`` (real time) the node sleeps after each published
-state until shortly before the next is due (storm_ros.estimation.tick_pause);
-the states meanwhile wait in the subscription's queue and are filtered in one
-burst.
+``pause_between_ticks`` (real time) the node filters what is queued after
+each published state, then sleeps until shortly before the next is due
+(storm_ros.estimation.tick_pause); the states meanwhile wait in the
+subscription's queue and are filtered in one burst.
 """
 
 import time
@@ -61,8 +61,8 @@ class JointStateFilterNode(Node):
         self._forget()
         self._clock_reset = on_clock_reset(self, lambda *_: self._forget())
         self.publisher = self.create_publisher(JointState, topics.FILTERED_JOINT_STATES, SENSOR)
-        self.create_subscription(JointState, topics.JOINT_STATES, self._on_joint_state,
-                                 SENSOR_QUEUE, raw=True)
+        self._states = self.create_subscription(JointState, topics.JOINT_STATES,
+                                                self._on_joint_state, SENSOR_QUEUE, raw=True)
         self.create_subscription(JointTrajectory, topics.COMMAND, self._on_command, RELIABLE,
                                  raw=True)
 
@@ -139,7 +139,17 @@ class JointStateFilterNode(Node):
             self._pause.published(time.monotonic(), period)
 
     def idle_time(self) -> float:
-        """Return how long (s) the spin loop may sleep now (launch.run_node asks)."""
+        """
+        Return how long (s) the spin loop may sleep now (launch.run_node asks).
+
+        Before a pause the states already queued are filtered: were they left
+        for after it, a late wake-up would leave the filter behind for good.
+        """
+        if self._pause.remaining(time.monotonic()) > 0:
+            states = self._states
+            with states.handle:
+                while (taken := states.handle.take_message(states.msg_type, True)) is not None:
+                    self._on_joint_state(taken[0])
         return self._pause.remaining(time.monotonic())
 
     def _on_command(self, data: bytes) -> None:
