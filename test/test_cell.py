@@ -66,7 +66,7 @@ def test_reaches_goals_around_the_obstacles(robot, cell):
         _, accepted = lean.accepted_commands(0.0)
         heard = len(monitor.commands())  # later than the status: a few more, in flight
         assert 0.5 * heard < accepted <= heard + 10
-        assert lean.commands() == [] and lean.ee_pose() is None
+        assert lean.commands() == [] and lean.ee_pose() is None and lean.sim_time() > 0.0
         assert lean.subscribers(topics.COMMAND) == 3  # the controller, the filter, ``monitor``
     finally:
         lean.close()

@@ -7,8 +7,8 @@ An rclpy node in its own context (spun on a background thread) that listens to
 benchmark, so it keeps its own load small (it shares the cores with the cell
 it measures): rclpy's EventsExecutor, and commands and poses kept as their
 CDR bytes until asked for (clearance too is computed then). Without
-``motion`` it hears neither poses nor commands (the loop benchmark reads the
-controller's own command counter instead). Clearance is the
+``motion`` it hears neither the clock nor poses nor commands (the loop
+benchmark reads the controller's own status instead). Clearance is the
 smallest signed distance between the robot's collision spheres (all links but
 the fixed base) and the scene's obstacles, evaluated at every commanded
 state (moving obstacles where they were at its stamp: their script restarts at
@@ -61,10 +61,12 @@ class CellMonitor:
         """
         Join ROS domain ``domain_id``; ``scene``: the obstacles of the clearance.
 
-        motion: subscribe to /storm/ee_pose and /storm/command (``ee_pose``,
-        ``commands``, the clearance and the goal errors need them). Without,
-        the monitor takes 2-3 points of a core less (docs/realtime.md) and is
-        ready once the controller has accepted a command.
+        motion: subscribe to /clock, /storm/ee_pose and /storm/command
+        (``ee_pose``, ``commands``, the clearance and the goal errors need
+        them). Without, the monitor takes a few points of a core less
+        (docs/realtime.md), its sim time comes from the controller's status
+        (once per second) and it is ready once the controller has accepted a
+        command.
         """
         self.motion = motion
         self.robot = RobotModel.load()
@@ -83,8 +85,8 @@ class CellMonitor:
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=domain_id)
         self.node = rclpy.create_node('cell_monitor', context=self.context)
-        self.node.create_subscription(Clock, topics.CLOCK, self._on_clock, SENSOR)  # as TimeSource
-        if motion:
+        if motion:  # /clock with SENSOR, as rclpy's TimeSource
+            self.node.create_subscription(Clock, topics.CLOCK, self._on_clock, SENSOR)
             self.node.create_subscription(PoseStamped, topics.EE_POSE, self._on_ee, RELIABLE,
                                           raw=True)
             self.node.create_subscription(JointTrajectory, topics.COMMAND, self._on_command,
@@ -143,6 +145,9 @@ class CellMonitor:
                                        for kv in status.values if kv.key.startswith(SILENT_KEY)]
 
     def sim_time(self) -> float:
+        """Return the newest /clock time (s); without ``motion``, the controller's status's."""
+        if not self.motion:
+            return float(self.status_values(status_keys.SIMULATOR).get(status_keys.SIM_TIME, 0))
         with self._lock:
             return self._time
 
