@@ -24,5 +24,6 @@ joint_state_filter:
     lockstep_wait: 0.0
     # Real time: after publishing a state, sleep until 2 ms before the next one is due and
     # fold the 1 kHz states between in one burst: 12-13 % of a core against 17 % taking
-    # each as it arrives (docs/realtime.md). Off with publish_period 0 or lockstep_wait > 0.
+    # each as it arrives (fast host state, docs/realtime.md). Off with publish_period 0
+    # or lockstep_wait > 0.
     pause_between_ticks: true

@@ -148,7 +148,7 @@ class JointStateFilterNode(Node):
         if self._pause.remaining(time.monotonic()) > 0:
             states = self._states
             with states.handle:
-                while (taken := states.handle.take_message(states.msg_type, True)) is not None:
+                while (taken := states.handle.take_message(states.msg_type, states.raw)):
                     self._on_joint_state(taken[0])
         return self._pause.remaining(time.monotonic())
 

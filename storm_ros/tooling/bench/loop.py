@@ -8,9 +8,9 @@ rate of commands the controller accepts (its own counter, between two of its
 status reports), the latency from the state stamp to the command's arrival at
 the controller (median / p95), and the worker's compute time; and the CPU
 share of every process over the window (the planner's worker process apart
-from the rest, the plumbing). Its monitor hears no poses or commands, so the
-measurement takes little of what it measures. Prints the largest particle
-count that sustains the control rate.
+from the rest, the plumbing). Its monitor hears neither /clock nor poses nor
+commands, so the measurement takes little of what it measures. Prints the
+largest particle count that sustains the control rate.
 """
 
 import os
