@@ -268,11 +268,7 @@ class JointStateEncoder:
     """Writes sensor_msgs/JointState messages of fixed joint names and frame as CDR bytes."""
 
     def __init__(self, names, frame_id: str = ''):
-        writer = CdrWriter()
-        writer.time((0, 0))
-        writer.string(frame_id)
-        writer.strings(names)
-        self._after_stamp = writer.data()[_ORIGIN + _STAMP_SIZE:]
+        self._after_stamp = _frame_and_names(frame_id, tuple(names))
         self._joints = len(names)
         zeros = np.zeros(self._joints)
         template = self._write((0, 0), zeros, zeros, zeros)
@@ -404,7 +400,7 @@ def encode_trajectory(stamp: float, names, times, position, velocity, accelerati
     """
     writer = CdrWriter()
     writer.time(stamp)
-    writer.raw(_trajectory_header(frame_id, tuple(names)))
+    writer.raw(_frame_and_names(frame_id, tuple(names)))
     writer.uint32(len(times))
     if len(times):
         writer.doubles(position[0])
@@ -423,19 +419,19 @@ def encode_trajectory(stamp: float, names, times, position, velocity, accelerati
 
 
 @functools.lru_cache(maxsize=16)
-def _trajectory_header(frame_id: str, names: tuple[str, ...]) -> bytes:
+def _frame_and_names(frame_id: str, names: tuple[str, ...]) -> bytes:
     """
-    Return a JointTrajectory's bytes between its stamp and its point count.
+    Return the bytes between the stamp and the values of a JointState or JointTrajectory.
 
-    The frame and the joint names repeat in every plan; the bytes after the
-    stamp start at one offset, so their alignment is the same every time.
+    Both start with a std_msgs/Header and a string[] of joint names. The bytes
+    after the stamp start at one offset, so their alignment is the same in
+    every message.
     """
     writer = CdrWriter()
-    writer.time(0.0)
-    start = len(writer.data())
+    writer.time((0, 0))
     writer.string(frame_id)
     writer.strings(names)
-    return writer.data()[start:]
+    return writer.data()[_ORIGIN + _STAMP_SIZE:]
 
 
 def encode_pose_stamped(stamp: float, frame_id: str, position, quaternion) -> bytes:
