@@ -265,21 +265,19 @@ def test_pausing_between_ticks_still_folds_in_every_state(robot, joint_filter):
     set_filter_parameters(peer, {name: getattr(settings, name) for name in (
         'publish_period', 'position_coefficient', 'velocity_coefficient')})
     rng = np.random.default_rng(5)
-    start, count = 200_000, 300  # ms: after every earlier state
+    count = 300
+    stamps = [stamp(ms) for ms in range(200_000, 200_000 + count)]  # after every earlier state
     # The first state is far from the estimate, so both filters start from it (a reset).
-    sent = {(100 + ms // 1000, (ms % 1000) * 1_000_000): (
-        robot.ready + 0.5 + 1e-3 * rng.normal(size=robot.dof), 1e-2 * rng.normal(size=robot.dof))
-        for ms in range(start, start + count)}
+    sent = {(t.sec, t.nanosec): (robot.ready + 0.5 + 1e-3 * rng.normal(size=robot.dof),
+                                 1e-2 * rng.normal(size=robot.dof)) for t in stamps}
     peer.spin_for(1.2)  # a diagnostics status after the earlier tests' states
 
     def received() -> int:
         values = diagnostics_values(peer.diagnostics.messages, 'joint_state_filter')
         return int(values.get('received', 0))
     before, seen = received(), len(outputs.messages)
-    for ms in range(start, start + count):
-        header_stamp = stamp(ms)
-        peer.states.publish(make_joint_state(robot.joint_names, header_stamp,
-                                             *sent[header_stamp.sec, header_stamp.nanosec]))
+    for t in stamps:
+        peer.states.publish(make_joint_state(robot.joint_names, t, *sent[t.sec, t.nanosec]))
         peer.spin_for(0.001)
     peer.spin_for(2.0)  # the outputs, and a status after the last state
     assert received() - before == count, 'every state reached the filter'
