@@ -7,6 +7,10 @@ torque_controller:
     # control tick wait for the command planned from that tick's state (tests, evaluations).
     mode: realtime
     control_period: 0.01
+    # Realtime: physics steps run back to back per wake-up of the physics thread (each
+    # control tick ends a burst). One wake-up per 5 ms instead of per 1 ms saves the
+    # controller 3-4 % of a core here (docs/realtime.md); the torque law still runs every step.
+    realtime_burst: 5
     # Lockstep: longest wall-clock wait for the command of a tick; after it the cell
     # runs at wall-clock pace (watchdog braking) until the next command.
     lockstep_timeout: 5.0

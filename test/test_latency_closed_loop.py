@@ -41,7 +41,7 @@ def reach(robot, goal, latency: float, delay: float | None) -> dict:
             cell.step()
         position, _ = planner.robot.ee_pose(cell.simulator.arm_position)
         distance.append(np.linalg.norm(position - goal['position']))
-    return {'distance': np.array(distance), 'start_errors': np.array(cell.start_errors),
+    return {'distance': np.array(distance), 'start_errors': cell.start_errors(),
             **cell.counters}
 
 

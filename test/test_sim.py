@@ -197,6 +197,17 @@ def test_realtime_pacer_keeps_sim_time_on_the_wall_clock():
     assert pacer.due(2.07) == 0 and pacer.wait(2.07) == pytest.approx(0.011)
 
 
+def test_realtime_pacer_in_bursts_waits_for_the_end_of_a_burst():
+    wall = [100.0]
+    pacer = RealtimePacer(0.001, clock=lambda: wall[0], burst=5)
+    pacer.start(2.0)
+    assert pacer.due(2.0) == 0 and pacer.wait(2.0) == pytest.approx(0.005)
+    wall[0] += 0.005
+    assert pacer.due(2.0) == 5 and pacer.wait(2.005) == pytest.approx(0.005)
+    wall[0] += 0.002  # woken early (a command came in): run what is due, wait for the end
+    assert pacer.due(2.005) == 2 and pacer.wait(2.007) == pytest.approx(0.003)
+
+
 def test_periodic_fires_once_per_period():
     periodic = Periodic()
     fired = [t for t in np.arange(0, 200) * 0.001 if periodic.due(t, 1 / 15)]

@@ -155,6 +155,21 @@ def test_lockstep_latency_delivers_commands_later(robot):
     assert cell.controller.state == TRACKING and cell.counters[ACCEPTED] == 1
 
 
+def test_start_errors_are_the_end_effector_offsets_at_each_takeover(robot):
+    cell = SimulatedCell.from_files(robot)
+    zero = np.zeros(robot.dof)
+    expected = []
+    for offset in (0.0, 0.02, 0.05):
+        target = robot.ready + offset
+        assert cell.submit(JointCommand(cell.time, target, zero, zero)) == ACCEPTED
+        expected.append(np.linalg.norm(robot.ee_frame(target)[1]
+                                       - robot.ee_frame(cell.simulator.arm_position)[1]))
+        for _ in range(10):
+            cell.step()
+    assert expected[-1] > 0.01
+    np.testing.assert_allclose(cell.start_errors(), expected, rtol=0, atol=1e-9)
+
+
 def test_a_plan_as_a_trajectory_has_no_step_at_its_knots():
     """Plan.trajectory: point 0 at the plan's state, the mean's velocities at the knots."""
     rng = np.random.default_rng(3)

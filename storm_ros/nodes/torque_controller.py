@@ -105,6 +105,10 @@ class TorqueControllerSettings:
                         read_only=True)
     control_period: float = setting('control tick period of the lockstep protocol (s)',
                                     0.001, 1.0, read_only=True)
+    realtime_burst: int = setting('realtime: 1 ms physics steps run back to back per wake-up '
+                                  'of the physics thread, a divisor of the steps of a control '
+                                  'period (each tick ends a burst); 1: a wake-up per step',
+                                  1, 100, read_only=True)
     lockstep_timeout: float = setting('lockstep: longest wall-clock wait for the command of a '
                                       'tick (s)', 0.001, 3600.0)
     lockstep_startup_timeout: float = setting('lockstep: longest wall-clock wait for the very '
@@ -180,7 +184,8 @@ class TorqueControllerNode(Node):
         self._last_cloud_publish = -math.inf
         self._command_latency = deque(maxlen=200)  # sim time at receipt - command stamp, s
         self._camera_ms = float('nan')
-        self._pacer = RealtimePacer(self.cell.simulator.timestep)
+        self._pacer = RealtimePacer(self.cell.simulator.timestep,
+                                    burst=self.settings.realtime_burst)
         self._camera_due = Periodic()
         self.create_timer(self.settings.diagnostics_period,
                           lambda: self._queue(self._publish_diagnostics),
@@ -202,6 +207,9 @@ class TorqueControllerNode(Node):
 
         def check_node(settings: TorqueControllerSettings):
             physics_steps(settings.lockstep_latency, 'lockstep_latency')
+            if physics_steps(settings.control_period, 'control_period') % settings.realtime_burst:
+                raise ValueError('realtime_burst must divide the physics steps of a control '
+                                 'period')
 
         self._node_params = SettingsParameters(
             self, file_settings(TorqueControllerSettings, ''), on_change=self._on_node_settings,
@@ -461,7 +469,7 @@ class TorqueControllerNode(Node):
         arm's when it takes over (SimulatedCell.start_errors).
         """
         latency = np.array(self._command_latency) * 1e3
-        start_error = np.array(self.cell.start_errors) * 1e3
+        start_error = self.cell.start_errors() * 1e3
         return {**median_and_p95(status_keys.COMMAND_LATENCY, latency),
                 **median_and_p95(status_keys.START_ERROR, start_error)}
 

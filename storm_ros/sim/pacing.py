@@ -12,10 +12,15 @@ class RealtimePacer:
     than ``max_lag`` (s) behind, the difference is dropped (``dropped``, s) so
     the loop runs in short bursts instead of racing to catch up; ahead of the
     clock (e.g. after a reset moved time on) nothing is due until it catches up.
+    With ``burst`` > 1, ``wait`` lets the steps gather until the next multiple
+    of ``burst`` steps is due, so a loop that sleeps on it wakes once per
+    ``burst`` steps and runs them back to back.
     """
 
-    def __init__(self, timestep: float, max_lag: float = 0.05, clock=time.monotonic):
+    def __init__(self, timestep: float, max_lag: float = 0.05, clock=time.monotonic,
+                 burst: int = 1):
         self.timestep = timestep
+        self.burst = burst
         self.max_lag = max_lag
         self.clock = clock
         self.dropped = 0.0
@@ -39,8 +44,10 @@ class RealtimePacer:
         return max(0, math.floor(lag / self.timestep + 1e-9))
 
     def wait(self, sim_time: float) -> float:
-        """Return the wall time (s) until the next step after sim_time (s) is due."""
-        return max(0.0, self.timestep - self.lag(sim_time))
+        """Return the wall time (s) until the last step of the burst after sim_time (s) is due."""
+        span = self.burst * self.timestep
+        burst_end = (math.floor(sim_time / span + 1e-9) + 1) * span
+        return max(0.0, burst_end - sim_time - self.lag(sim_time))
 
 
 class RateMeter:

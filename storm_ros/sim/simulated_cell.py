@@ -27,6 +27,7 @@ from storm_ros.sim.mujoco_model import PHYSICS_TIMESTEP
 from storm_ros.sim.simulator import (
     ContactCounts, parse_configuration, Simulator, SimulatorSettings)
 from storm_ros.world.scene import Scene
+import torch
 
 PARAMETER_FILE = 'config/torque_controller.yaml'
 STEP_COUNTERS = ('obstacle_contact', 'self_contact', 'limit_violation')
@@ -45,7 +46,7 @@ class SimulatedCell:
     ('obstacle_contact', 'self_contact') and those with a joint outside its
     position or velocity limits ('limit_violation'); ``ball_off_tray_steps`` the steps
     with the ball (if the scene has one) off the tray since the last reset.
-    ``start_errors`` holds, for the latest trajectories taken over, the distance
+    ``start_errors()`` gives, for the latest trajectories taken over, the distance
     (m) between the end effector at their first point's desired q and the
     arm's at that moment: the error of the planner's predicted start state.
     """
@@ -68,7 +69,8 @@ class SimulatedCell:
         self.contacts = ContactCounts(0, 0)
         self._has_ball = scene.ball is not None
         self.latency = 0.0
-        self.start_errors = deque(maxlen=START_ERRORS)
+        self._takeover_q = deque(maxlen=START_ERRORS)  # (2, n): desired and arm q, rad
+        self._ee_kinematics = None
         self.reset()
 
     @classmethod
@@ -176,9 +178,7 @@ class SimulatedCell:
                                       sim.mass_matrix(), sim.bias())
         followed = self.controller.command
         if followed is not self._followed and followed is not None:
-            self.start_errors.append(float(np.linalg.norm(
-                self.robot.ee_frame(followed.desired(self.time)[0])[1]
-                - self.robot.ee_frame(sim.arm_position)[1])))
+            self._takeover_q.append(np.stack([followed.desired(self.time)[0], sim.arm_position]))
         self._followed = followed
         sim.step(tau)
         self.contacts = sim.contacts()
@@ -190,6 +190,21 @@ class SimulatedCell:
             and (np.abs(sim.arm_velocity) <= limits.velocity).all())
         if self._has_ball:
             self.ball_off_tray_steps += not sim.ball_on_tray()
+
+    def start_errors(self) -> np.ndarray:
+        """
+        Return the start errors (T,) m of the latest T <= START_ERRORS takeovers, oldest first.
+
+        Computed when asked, in one batch: the end effector of two configurations
+        at every 1 kHz step of a takeover cost more than a whole physics step.
+        """
+        if not self._takeover_q:
+            return np.zeros(0)
+        if self._ee_kinematics is None:
+            self._ee_kinematics = self.robot.kinematics('cpu', torch.float64)
+        q = torch.from_numpy(np.array(self._takeover_q).reshape(-1, self.robot.dof))
+        ee = self._ee_kinematics(q, jacobian=False, spheres=False).ee_pose12[:, 9:]
+        return ee.reshape(-1, 2, 3).diff(dim=1).norm(dim=-1)[:, 0].numpy()
 
     def render(self) -> DepthFrame:
         """Render the depth camera at the current state."""
