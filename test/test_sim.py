@@ -9,7 +9,7 @@ import pytest
 from storm_ros.camera_settings import load_camera_settings
 from storm_ros.sim.depth_camera import DepthCamera, DepthNoiseSettings
 from storm_ros.sim.mujoco_model import PHYSICS_TIMESTEP, SELF_CONTACT_EXCLUDES
-from storm_ros.sim.pacing import Periodic, RealtimePacer
+from storm_ros.sim.pacing import ActionQueue, Periodic, RealtimePacer
 from storm_ros.sim.simulated_cell import file_settings
 from storm_ros.sim.simulator import parse_configuration, Simulator, SimulatorSettings
 from storm_ros.world.scene import Scene
@@ -206,6 +206,21 @@ def test_realtime_pacer_in_bursts_waits_for_the_end_of_a_burst():
     assert pacer.due(2.0) == 5 and pacer.wait(2.005) == pytest.approx(0.005)
     wall[0] += 0.002  # woken early (a command came in): run what is due, wait for the end
     assert pacer.due(2.005) == 2 and pacer.wait(2.007) == pytest.approx(0.003)
+
+
+def test_action_queue_runs_each_action_once_the_simulation_reaches_it():
+    actions, ran = ActionQueue(), []
+    actions.put(lambda: ran.append('settings'))
+    actions.put(lambda: ran.append('command at 2.003'), 2.003)
+    actions.put(lambda: ran.append('reset'))  # came in after the command: waits behind it
+    actions.run(until=2.001)
+    assert ran == ['settings']
+    actions.run(until=2.003)
+    assert ran == ['settings', 'command at 2.003', 'reset']
+    actions.run(until=2.004, timeout=0.01)  # nothing queued: returns after the wait
+    actions.put(lambda: ran.append('next'))
+    actions.run(timeout=10.0)  # returns as soon as the queued ones ran
+    assert ran[-1] == 'next'
 
 
 def test_periodic_fires_once_per_period():

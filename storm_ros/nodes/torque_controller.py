@@ -46,7 +46,6 @@ run even when no message arrives.
 from collections import deque
 from dataclasses import dataclass
 import math
-import queue
 import threading
 import time
 
@@ -80,7 +79,7 @@ from storm_ros.sim.command_gate import CommandGate
 from storm_ros.sim.depth_camera import DepthFrame, DepthNoiseSettings
 from storm_ros.sim.frame_gate import FrameGate
 from storm_ros.sim.mujoco_model import TRAY_BODY
-from storm_ros.sim.pacing import Periodic, RateMeter, RealtimePacer
+from storm_ros.sim.pacing import ActionQueue, Periodic, RateMeter, RealtimePacer
 from storm_ros.sim.simulated_cell import (
     file_settings, NODE_NAME, physics_steps, SimulatedCell, STEP_COUNTERS)
 from storm_ros.sim.simulator import parse_configuration, SimulatorSettings
@@ -138,7 +137,7 @@ class TorqueControllerNode(Node):
         super().__init__(NODE_NAME, parameter_overrides=[Parameter('use_sim_time', value=False)])
         self.add_on_set_parameters_callback(self._refuse_sim_time)
         self.robot = RobotModel.load()
-        self._actions = queue.SimpleQueue()
+        self._actions = ActionQueue()
         self._stop = threading.Event()
         self._transition_logs = LogThrottle()
         self._brakes = 0
@@ -272,8 +271,13 @@ class TorqueControllerNode(Node):
         except ValueError as exc:
             self._queue(self.cell.reject, str(exc))
             return
-        self._command_latency.append(self.cell.time - command.stamp)
-        self._queue(self.cell.submit, command)
+        if self.settings.mode == 'realtime':  # it takes effect at the step the clock is at
+            received = self._pacer.now()
+            self._actions.put(lambda: self.cell.submit(command), received)
+        else:
+            received = self.cell.time
+            self._queue(self.cell.submit, command)
+        self._command_latency.append(received - command.stamp)
 
     def _on_reset(self, request: Trigger.Request, response: Trigger.Response):
         done = threading.Event()
@@ -319,23 +323,9 @@ class TorqueControllerNode(Node):
             self.context.try_shutdown()
             raise
 
-    def _apply_queued(self, timeout: float) -> None:
-        """Run the queued actions, waiting up to timeout (s) for the first."""
-        try:
-            action = self._actions.get(timeout=timeout) if timeout > 0 else (
-                self._actions.get_nowait())
-        except queue.Empty:
-            return
-        while True:
-            action()
-            try:
-                action = self._actions.get_nowait()
-            except queue.Empty:
-                return
-
     def _lockstep(self) -> None:
         cell, gate = self.cell, self._command_gate
-        self._apply_queued(0.0)
+        self._actions.run()
         gate.commands(self._well_formed_commands())
         if gate.planner_absent:
             self._realtime()  # no planner: run on at wall-clock pace, the watchdog rules
@@ -348,7 +338,7 @@ class TorqueControllerNode(Node):
             if remaining > 0:
                 if time.monotonic() - self._last_publish > RESEND_PERIOD:
                     self._publish_state(resend=True)
-                self._apply_queued(min(remaining, QUEUE_POLL))
+                self._actions.run(timeout=min(remaining, QUEUE_POLL))
                 return
             self._pacer.start(cell.time)
             suffix = self._transition_logs.admit('lockstep timeout')
@@ -368,7 +358,7 @@ class TorqueControllerNode(Node):
             if time.monotonic() - self._last_cloud_publish > RESEND_PERIOD:
                 self._cloud_pub.publish(self._last_cloud)  # best effort: it may have been lost
                 self._last_cloud_publish = time.monotonic()
-            self._apply_queued(min(remaining, QUEUE_POLL))
+            self._actions.run(timeout=min(remaining, QUEUE_POLL))
             return True
         if gate.timeouts != timeouts:
             suffix = self._transition_logs.admit('frame timeout')
@@ -389,10 +379,18 @@ class TorqueControllerNode(Node):
         return self.cell.counters[ACCEPTED] + self.cell.counters[STALE]
 
     def _realtime(self) -> None:
+        """
+        Run the physics steps due, then wait for the next burst (or a queued action).
+
+        The step from t runs when the wall clock is at t + timestep (in a burst:
+        when its last step is due), so it applies the commands received by then.
+        """
+        step = self._pacer.timestep
         for _ in range(self._pacer.due(self.cell.time)):
-            self._apply_queued(0.0)
+            self._actions.run(until=self.cell.time + step)
             self._advance()
-        self._apply_queued(min(self._pacer.wait(self.cell.time), QUEUE_POLL))
+        self._actions.run(until=self.cell.time + step,
+                          timeout=min(self._pacer.wait(self.cell.time), QUEUE_POLL))
 
     def _advance(self) -> None:
         cell = self.cell

@@ -1,6 +1,7 @@
-"""Wall-clock pacing of fixed physics steps and the achieved-rate meter (no ROS)."""
+"""Wall-clock pacing of physics steps, the physics thread's inbox, the rate meter (no ROS)."""
 
 import math
+import queue
 import time
 
 
@@ -30,6 +31,10 @@ class RealtimePacer:
         """Anchor simulation time sim_time (s) to the wall clock now."""
         self._offset = sim_time - self.clock()
 
+    def now(self) -> float:
+        """Return the simulation time (s) that the wall clock stands at now."""
+        return self.clock() + self._offset
+
     def lag(self, sim_time: float) -> float:
         """Return how far (s) simulation time sim_time is behind the wall clock."""
         return self.clock() + self._offset - sim_time
@@ -48,6 +53,52 @@ class RealtimePacer:
         span = self.burst * self.timestep
         burst_end = (math.floor(sim_time / span + 1e-9) + 1) * span
         return max(0.0, burst_end - sim_time - self.lag(sim_time))
+
+
+class ActionQueue:
+    """
+    Actions handed to the physics thread, each run once the simulation reaches its time.
+
+    ``put(action, due)`` from any thread: due is the simulation time (s) from
+    which the action may take effect (a command received in real time: the
+    time the wall clock stood at); without one it runs at the next ``run``.
+    Actions run in the order put, so one not yet due holds back those behind it
+    (they came in later).
+    """
+
+    def __init__(self, clock=time.monotonic):
+        self.clock = clock
+        self._queue = queue.SimpleQueue()
+        self._held = None  # the (due, action) taken from the queue and not yet due
+
+    def put(self, action, due: float = -math.inf) -> None:
+        """Queue a callable to run on the physics thread from simulation time due (s) on."""
+        self._queue.put((due, action))
+
+    def run(self, until: float = math.inf, timeout: float = 0.0) -> None:
+        """
+        Run the actions due at or before simulation time until (s), in order.
+
+        Waits up to timeout (s of wall time) for the first action, and returns at
+        the first one that is not due, after that wait (never sooner: the caller
+        sleeps here).
+        """
+        deadline = self.clock() + timeout
+        while True:
+            if self._held is None:
+                remaining = deadline - self.clock()
+                try:
+                    self._held = (self._queue.get(timeout=remaining) if remaining > 0
+                                  else self._queue.get_nowait())
+                except queue.Empty:
+                    return
+            due, action = self._held
+            if due > until:
+                time.sleep(max(0.0, deadline - self.clock()))
+                return
+            self._held = None
+            action()
+            deadline = self.clock()  # the rest only if already queued
 
 
 class RateMeter:
