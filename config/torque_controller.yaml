@@ -8,8 +8,9 @@ torque_controller:
     mode: realtime
     control_period: 0.01
     # Realtime: physics steps run back to back per wake-up of the physics thread (each
-    # control tick ends a burst). One wake-up per 5 ms instead of per 1 ms saves the
-    # controller 3-4 % of a core here (docs/realtime.md); the torque law still runs every step.
+    # control tick ends a burst; the torque law still runs every step). A wake-up per 5 ms
+    # instead of per 1 ms: the cell 3.4 % of a core less here, latency +0.5 ms
+    # (docs/realtime.md).
     realtime_burst: 5
     # Lockstep: longest wall-clock wait for the command of a tick; after it the cell
     # runs at wall-clock pace (watchdog braking) until the next command.
