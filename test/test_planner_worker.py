@@ -8,7 +8,7 @@ import pytest
 from storm_ros.mpc.mppi_controller import BEST_ROLLOUTS, Plan
 from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
 from storm_ros.mpc.worker import (
-    PlannerWorker, read_plan_fields, shared_layout, SharedArrays, write_plan)
+    PlannerWorker, PlanReader, shared_layout, SharedArrays, write_plan)
 import torch
 
 TIMEOUT = 60.0
@@ -53,7 +53,13 @@ def test_every_plan_field_crosses_the_shared_memory_unchanged():
     shared = SharedArrays(shared_layout(n, max_horizon=30, max_grid_voxels=8))
     try:
         write_plan(shared, plan)
-        back = Plan(**read_plan_fields(shared))
+        read = PlanReader(shared)
+        back = Plan(**read())
+        write_plan(shared, dataclasses.replace(
+            plan, step_times=plan.step_times[:5], mean_q=plan.mean_q[:5],
+            mean_qd=plan.mean_qd[:5], mean_qdd=plan.mean_qdd[:5],
+            best_ee_positions=plan.best_ee_positions[:, :5]))
+        shorter = read()  # a new horizon: the reader lays its views out again
     finally:
         shared.close(unlink=True)
     assert back.best_ee_positions.shape == (BEST_ROLLOUTS, h, 3)
@@ -64,6 +70,8 @@ def test_every_plan_field_crosses_the_shared_memory_unchanged():
             np.testing.assert_array_equal(getattr(back, item.name), getattr(plan, item.name),
                                           err_msg=item.name)
     assert (back.restarted, back.holding) == (False, True)
+    assert shorter['mean_q'].shape == (5, n)
+    np.testing.assert_array_equal(shorter['mean_qdd'], plan.mean_qdd[:5])
 
 
 def test_settings_reach_the_worker_before_its_next_step(robot, worker):

@@ -9,6 +9,7 @@ the planned trajectory and rollouts the other. Nothing large is pickled per step
 """
 
 from dataclasses import dataclass, fields
+import math
 import multiprocessing
 from multiprocessing import shared_memory
 import threading
@@ -89,21 +90,42 @@ def write_plan(shared, plan: Plan) -> None:
         target[tuple(slice(0, size) for size in value.shape)] = value
 
 
-def read_plan_fields(shared) -> dict:
-    """Return the Plan fields written by ``write_plan`` (numpy copies)."""
-    h = int(shared['horizon'][0])
-    values = {}
-    for item in fields(Plan):
-        array = shared[f'plan.{item.name}']
-        if 'names' in item.metadata:
-            values[item.name] = {name: float(v) for name, v in zip(item.metadata['names'], array)
-                                 if not np.isnan(v)}
-        elif 'shape' in item.metadata:
-            values[item.name] = array[tuple(slice(0, h) if axis == 'H' else slice(None)
-                                            for axis in item.metadata['shape'])].copy()
-        else:
-            values[item.name] = item.type(array[0])
-    return values
+class PlanReader:
+    """
+    Read back the Plan fields written by ``write_plan`` (numpy copies), as a dict.
+
+    The view of every field is laid out once per horizon: a plan is read at
+    every control tick, and laying the views out each time cost five times
+    the copies (20 against 4 us a plan).
+    """
+
+    def __init__(self, shared):
+        self.shared = shared
+        self._horizon, self._views = None, None
+
+    def _layout(self, h: int) -> tuple[list, list, list]:
+        arrays, scalars, named = [], [], []
+        for item in fields(Plan):
+            array = self.shared[f'plan.{item.name}']
+            if 'names' in item.metadata:
+                named.append((item.name, item.metadata['names'], array))
+            elif 'shape' in item.metadata:
+                arrays.append((item.name, array[tuple(slice(0, h) if axis == 'H' else slice(None)
+                                                      for axis in item.metadata['shape'])]))
+            else:
+                scalars.append((item.name, item.type, array))
+        return arrays, scalars, named
+
+    def __call__(self) -> dict:
+        h = int(self.shared['horizon'][0])
+        if h != self._horizon:
+            self._horizon, self._views = h, self._layout(h)
+        arrays, scalars, named = self._views
+        values = {name: view.copy() for name, view in arrays}
+        values.update((name, kind(array[0])) for name, kind, array in scalars)
+        values.update((name, {key: v for key, v in zip(keys, array.tolist()) if not math.isnan(v)})
+                      for name, keys, array in named)
+        return values
 
 
 class PlannerWorker:
@@ -124,6 +146,7 @@ class PlannerWorker:
         self.dof = RobotModel.load().dof
         self.layout = shared_layout(self.dof, max_horizon, max_grid_voxels)
         self.shared = SharedArrays(self.layout)
+        self._plan_fields = PlanReader(self.shared)
         context = multiprocessing.get_context('spawn')
         self._pipe, child = context.Pipe()
         self.process = context.Process(
@@ -227,7 +250,7 @@ class PlannerWorker:
     def _read_plan(self, seq: int, compute_time: float, version: int) -> PlanOutput:
         return PlanOutput(seq=seq, state_stamp=float(self.shared['state'][0]),
                           compute_time=compute_time, settings_version=version,
-                          **read_plan_fields(self.shared))
+                          **self._plan_fields())
 
     def close(self, timeout: float = 5.0) -> None:
         """Stop the process and release the shared memory."""
