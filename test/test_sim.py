@@ -1,6 +1,8 @@
 """MuJoCo cell: scene file, model build, simulator state/measurement/contacts, depth camera."""
 
 import dataclasses
+import threading
+import time
 
 from clouds import assert_frame_is_a_full_cast
 import mujoco
@@ -219,8 +221,15 @@ def test_action_queue_runs_each_action_once_the_simulation_reaches_it():
     assert ran == ['settings', 'command at 2.003', 'reset']
     actions.run(until=2.004, timeout=0.01)  # nothing queued: returns after the wait
     actions.put(lambda: ran.append('next'))
-    actions.run(timeout=10.0)  # returns as soon as the queued ones ran
+    actions.run(timeout=30.0)  # returns as soon as the queued ones ran
     assert ran[-1] == 'next'
+    # A command that comes in during a wait ends it: the caller runs the steps before it.
+    threading.Timer(0.05, lambda: actions.put(lambda: ran.append('late command'), 2.01)).start()
+    started = time.monotonic()
+    actions.run(until=2.005, timeout=30.0)
+    assert time.monotonic() - started < 20.0 and ran[-1] == 'next'
+    actions.run(until=2.01)
+    assert ran[-1] == 'late command'
 
 
 def test_periodic_fires_once_per_period():

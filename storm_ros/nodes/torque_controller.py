@@ -380,10 +380,12 @@ class TorqueControllerNode(Node):
 
     def _realtime(self) -> None:
         """
-        Run the physics steps due, then wait for the next burst (or a queued action).
+        Run the physics steps due, then wait for the next burst or command.
 
-        The step from t runs when the wall clock is at t + timestep (in a burst:
-        when its last step is due), so it applies the commands received by then.
+        One step at a time, the step from t runs when the wall clock is at
+        t + timestep and applies the commands received by then. A burst keeps
+        that: a command that comes in during the wait wakes the thread, which
+        runs the steps due before it, then hands it over.
         """
         step = self._pacer.timestep
         for _ in range(self._pacer.due(self.cell.time)):

@@ -79,10 +79,13 @@ class ActionQueue:
         """
         Run the actions due at or before simulation time until (s), in order.
 
-        Waits up to timeout (s of wall time) for the first action, and returns at
-        the first one that is not due, after that wait (never sooner: the caller
-        sleeps here).
+        Waits up to timeout (s of wall time) for the first action. One that is
+        not due yet ends the wait when it comes in (the caller runs the steps
+        before it); with one already held, the timeout is slept out.
         """
+        if self._held is not None and self._held[0] > until:
+            time.sleep(timeout)
+            return
         deadline = self.clock() + timeout
         while True:
             if self._held is None:
@@ -92,11 +95,9 @@ class ActionQueue:
                                   else self._queue.get_nowait())
                 except queue.Empty:
                     return
-            due, action = self._held
-            if due > until:
-                time.sleep(max(0.0, deadline - self.clock()))
+            if self._held[0] > until:
                 return
-            self._held = None
+            action, self._held = self._held[1], None
             action()
             deadline = self.clock()  # the rest only if already queued
 
