@@ -66,8 +66,7 @@ class ActionQueue:
     (they came in later).
     """
 
-    def __init__(self, clock=time.monotonic):
-        self.clock = clock
+    def __init__(self):
         self._queue = queue.SimpleQueue()
         self._held = None  # the (due, action) taken from the queue and not yet due
 
@@ -86,10 +85,10 @@ class ActionQueue:
         if self._held is not None and self._held[0] > until:
             time.sleep(timeout)
             return
-        deadline = self.clock() + timeout
+        deadline = time.monotonic() + timeout
         while True:
             if self._held is None:
-                remaining = deadline - self.clock()
+                remaining = deadline - time.monotonic()
                 try:
                     self._held = (self._queue.get(timeout=remaining) if remaining > 0
                                   else self._queue.get_nowait())
@@ -99,7 +98,7 @@ class ActionQueue:
                 return
             action, self._held = self._held[1], None
             action()
-            deadline = self.clock()  # the rest only if already queued
+            deadline = time.monotonic()  # the rest only if already queued
 
 
 class RateMeter:

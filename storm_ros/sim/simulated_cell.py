@@ -195,8 +195,8 @@ class SimulatedCell:
         """
         Return the start errors (T,) m of the latest T <= START_ERRORS takeovers, oldest first.
 
-        Computed when asked, in one batch: the end effector of two configurations
-        at every 1 kHz step of a takeover cost more than a whole physics step.
+        Computed when asked, in one batch: two end-effector poses at every
+        takeover (100 a second) cost the physics thread more than a whole step.
         """
         if not self._takeover_q:
             return np.zeros(0)
