@@ -38,6 +38,8 @@ def test_a_request_comes_back_as_the_plan_of_that_state(robot, worker):
     assert plan.mean_q.shape == (SETTINGS.horizon, robot.dof)
     assert np.all(np.isfinite(plan.qdd)) and np.any(plan.qdd != 0.0)
     assert plan.costs['pose'] > 0.0 and plan.compute_time > 0.0
+    for sent, planned in zip(plan.sent, plan.trajectory(), strict=True):
+        np.testing.assert_allclose(sent, planned, rtol=0, atol=1e-12)
 
 
 def test_every_plan_field_crosses_the_shared_memory_unchanged():

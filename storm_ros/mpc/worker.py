@@ -21,6 +21,10 @@ from storm_ros.gc_freeze import freeze_start_up_objects
 from storm_ros.mpc.mppi_controller import Plan
 
 
+SENT_ARRAYS = ('times', 'position', 'velocity', 'acceleration')
+"""The JointCommand fields of a sent trajectory, in Plan.trajectory()'s order."""
+
+
 @dataclass
 class PlanOutput(Plan):
     """
@@ -29,13 +33,16 @@ class PlanOutput(Plan):
     seq: the request it answers; state_stamp (s): the stamp of the state it
     was planned from (``time`` is later by the start delay); compute_time (s)
     of the step in the worker; settings_version: the last settings update
-    applied before this step.
+    applied before this step; sent: the trajectory the worker sent for it
+    (``Plan.trajectory()``, as checked into ``Planner.sent``): times (H + 1,)
+    s, position, velocity, acceleration (H + 1, n).
     """
 
     seq: int
     state_stamp: float
     compute_time: float
     settings_version: int
+    sent: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
 
 class SharedArrays:
@@ -66,7 +73,8 @@ class SharedArrays:
 def shared_layout(dof: int, max_horizon: int, max_grid_voxels: int) -> dict:
     """Return the shared-memory layout for a robot with dof joints (Plan's from its fields)."""
     layout = {'state': (2 + 3 * dof,), 'horizon': (1,), 'grid_header': (7,),
-              'grid': (max_grid_voxels,)}
+              'grid': (max_grid_voxels,), 'sent.times': (max_horizon + 1,),
+              **{f'sent.{name}': (max_horizon + 1, dof) for name in SENT_ARRAYS[1:]}}
     sizes = {'n': dof, 'H': max_horizon}
     for item in fields(Plan):
         if 'names' in item.metadata:
@@ -75,6 +83,13 @@ def shared_layout(dof: int, max_horizon: int, max_grid_voxels: int) -> dict:
             shape = tuple(sizes.get(axis, axis) for axis in item.metadata.get('shape', (1,)))
         layout[f'plan.{item.name}'] = shape
     return layout
+
+
+def write_sent(shared, command) -> None:
+    """Copy a sent JointCommand's points (its times and arrays) into the shared arrays."""
+    for name in SENT_ARRAYS:
+        values = getattr(command, name)
+        shared[f'sent.{name}'][:len(values)] = values
 
 
 def write_plan(shared, plan: Plan) -> None:
@@ -248,8 +263,10 @@ class PlannerWorker:
         return reply[1] if plan is None else plan
 
     def _read_plan(self, seq: int, compute_time: float, version: int) -> PlanOutput:
+        points = int(self.shared['horizon'][0]) + 1
+        sent = tuple(self.shared[f'sent.{name}'][:points].copy() for name in SENT_ARRAYS)
         return PlanOutput(seq=seq, state_stamp=float(self.shared['state'][0]),
-                          compute_time=compute_time, settings_version=version,
+                          compute_time=compute_time, settings_version=version, sent=sent,
                           **self._plan_fields())
 
     def close(self, timeout: float = 5.0) -> None:
@@ -333,5 +350,6 @@ def _handle(planner, shared, message, version):
         plan = planner.step(float(state[0]), state[2:2 + n], state[2 + n:2 + 2 * n],
                             state[2 + 2 * n:], delay)
         write_plan(shared, plan)
+        write_sent(shared, planner.sent[-1])
         return ('plan', message[1], time.perf_counter() - start, version[0])
     raise ValueError(f'unknown message {kind!r}')

@@ -464,10 +464,10 @@ class MPPIPlannerNode(Node):
         """
         Return the CDR bytes of the plan's JointTrajectory.
 
-        Encoded from the unchecked trajectory: the worker checked it as a
-        JointCommand already (Planner.sent), and the receivers check it again.
+        Encoded from the trajectory the worker sent (``plan.sent``): it checked
+        it as a JointCommand already, and the receivers check it again.
         """
-        return encode_trajectory(plan.state_stamp, self.names, *plan.trajectory(),
+        return encode_trajectory(plan.state_stamp, self.names, *plan.sent,
                                  frame_id=self.options.current.base_frame)
 
     def _markers(self, plan, stamp) -> MarkerArray:
