@@ -56,12 +56,12 @@ def test_every_plan_field_crosses_the_shared_memory_unchanged():
     try:
         write_plan(shared, plan)
         read = PlanReader(shared)
-        back = Plan(**read())
+        back = Plan(**read()[0])
         write_plan(shared, dataclasses.replace(
             plan, step_times=plan.step_times[:5], mean_q=plan.mean_q[:5],
             mean_qd=plan.mean_qd[:5], mean_qdd=plan.mean_qdd[:5],
             best_ee_positions=plan.best_ee_positions[:, :5]))
-        shorter = read()  # a new horizon: the reader lays its views out again
+        shorter, sent = read()  # a new horizon: the reader lays its views out again
     finally:
         shared.close(unlink=True)
     assert back.best_ee_positions.shape == (BEST_ROLLOUTS, h, 3)
@@ -73,6 +73,7 @@ def test_every_plan_field_crosses_the_shared_memory_unchanged():
                                           err_msg=item.name)
     assert (back.restarted, back.holding) == (False, True)
     assert shorter['mean_q'].shape == (5, n)
+    assert [len(points) for points in sent] == [6] * 4, 'a trajectory of H + 1 points'
     np.testing.assert_array_equal(shorter['mean_qdd'], plan.mean_qdd[:5])
 
 

@@ -107,9 +107,10 @@ def write_plan(shared, plan: Plan) -> None:
 
 class PlanReader:
     """
-    Read back the Plan fields written by ``write_plan`` (numpy copies), as a dict.
+    Read back what ``write_plan`` and ``write_sent`` wrote (numpy copies).
 
-    The view of every field is laid out once per horizon: a plan is read at
+    Returns (the Plan fields as a dict, the sent trajectory as PlanOutput.sent).
+    The view of every array is laid out once per horizon: a plan is read at
     every control tick, and laying the views out each time cost five times
     the copies (20 against 4 us a plan).
     """
@@ -118,7 +119,8 @@ class PlanReader:
         self.shared = shared
         self._horizon, self._views = None, None
 
-    def _layout(self, h: int) -> tuple[list, list, list]:
+    def _layout(self, h: int) -> tuple[list, list, list, list]:
+        sent = [self.shared[f'sent.{name}'][:h + 1] for name in SENT_ARRAYS]
         arrays, scalars, named = [], [], []
         for item in fields(Plan):
             array = self.shared[f'plan.{item.name}']
@@ -129,18 +131,18 @@ class PlanReader:
                                                       for axis in item.metadata['shape'])]))
             else:
                 scalars.append((item.name, item.type, array))
-        return arrays, scalars, named
+        return arrays, scalars, named, sent
 
-    def __call__(self) -> dict:
+    def __call__(self) -> tuple[dict, tuple]:
         h = int(self.shared['horizon'][0])
         if h != self._horizon:
             self._horizon, self._views = h, self._layout(h)
-        arrays, scalars, named = self._views
+        arrays, scalars, named, sent = self._views
         values = {name: view.copy() for name, view in arrays}
         values.update((name, kind(array[0])) for name, kind, array in scalars)
         values.update((name, {key: v for key, v in zip(keys, array.tolist()) if not math.isnan(v)})
                       for name, keys, array in named)
-        return values
+        return values, tuple(view.copy() for view in sent)
 
 
 class PlannerWorker:
@@ -161,7 +163,7 @@ class PlannerWorker:
         self.dof = RobotModel.load().dof
         self.layout = shared_layout(self.dof, max_horizon, max_grid_voxels)
         self.shared = SharedArrays(self.layout)
-        self._plan_fields = PlanReader(self.shared)
+        self._read_shared_plan = PlanReader(self.shared)
         context = multiprocessing.get_context('spawn')
         self._pipe, child = context.Pipe()
         self.process = context.Process(
@@ -263,11 +265,10 @@ class PlannerWorker:
         return reply[1] if plan is None else plan
 
     def _read_plan(self, seq: int, compute_time: float, version: int) -> PlanOutput:
-        points = int(self.shared['horizon'][0]) + 1
-        sent = tuple(self.shared[f'sent.{name}'][:points].copy() for name in SENT_ARRAYS)
+        plan_fields, sent = self._read_shared_plan()
         return PlanOutput(seq=seq, state_stamp=float(self.shared['state'][0]),
                           compute_time=compute_time, settings_version=version, sent=sent,
-                          **self._plan_fields())
+                          **plan_fields)
 
     def close(self, timeout: float = 5.0) -> None:
         """Stop the process and release the shared memory."""
