@@ -50,6 +50,8 @@ def test_full_joint_states_go_both_ways_with_rclpy(names, frame_id):
             for field, values in (('position', q), ('velocity', qd), ('effort', effort)):
                 np.testing.assert_array_equal(getattr(got, field), values)
         assert back.header == msg.header and fields.header_stamp == (3 + k, 250000000)
+        if k:  # read at the offsets found: the three fields as rows of one view
+            np.testing.assert_array_equal(fields.values, [q, qd, effort])
 
 
 def test_one_decoder_follows_a_stream_whose_layout_changes():
@@ -84,6 +86,16 @@ def test_decoded_joint_states_feed_the_same_checks_as_messages():
     for given in (msg, JointStateDecoder()(serialize_message(msg))):
         with pytest.raises(ValueError, match='non-finite position'):
             joint_state_arrays(given, names)
+
+
+def test_a_stream_state_with_a_nan_is_refused_by_its_one_check():
+    names = [f'panda_joint{i}' for i in range(7)]
+    decode, encode = JointStateDecoder(), JointStateEncoder(names)
+    decode(encode(1.0, np.zeros(7), np.zeros(7), np.zeros(7)))
+    fields = decode(encode(1.001, np.zeros(7), np.r_[np.zeros(6), np.nan], np.zeros(7)))
+    assert fields.values is not None
+    with pytest.raises(ValueError, match='non-finite velocity'):
+        joint_state_arrays(fields, names)
 
 
 @pytest.mark.parametrize('data', [b'', b'\x00\x01\x00\x00\x01', b'\x07\x07' + bytes(10),

@@ -18,7 +18,9 @@ elements. Both byte orders are read, little-endian is written. Anything else
 
 from dataclasses import dataclass
 import functools
+import re
 import struct
+from typing import NamedTuple
 
 import numpy as np
 
@@ -167,15 +169,15 @@ class CdrWriter:
         return bytes(self._buffer)
 
 
-@dataclass(frozen=True)
-class JointStateFields:
+class JointStateFields(NamedTuple):
     """
     A decoded sensor_msgs/JointState.
 
     It has the attributes of the message that messages.joint_state_arrays
     reads. header_stamp: the stamp as sent, (sec, nanosec); name: k joint
     names; position, velocity, effort: (k,) or (0,) rad, rad/s, N m, in the
-    order of ``name``.
+    order of ``name``; values: the three as rows of one (3, k) view when all
+    have k values, else None.
     """
 
     header_stamp: tuple[int, int]
@@ -184,6 +186,7 @@ class JointStateFields:
     position: np.ndarray
     velocity: np.ndarray
     effort: np.ndarray
+    values: np.ndarray | None = None
 
     @property
     def stamp(self) -> float:
@@ -201,17 +204,21 @@ class _JointStateLayout:
     Where the parts of one JointState message lie that vary within a stream.
 
     Messages of one stream differ only in their stamp (bytes 4-12), their
-    values and their alignment bytes (which writers need not zero); ``fixed``
-    holds every other byte as (offset, bytes) runs, ``spans`` the (offset,
-    count) of the position, velocity and effort doubles.
+    values and their alignment bytes (which writers need not zero);
+    ``pattern`` matches the messages of the same length with every other byte
+    as in this one (one regular-expression match: 0.8 against 2.6 us for a
+    comparison run by run), ``spans`` the (offset, count) of the position,
+    velocity and effort doubles; ``stride`` the bytes from one field's values
+    to the next when all three have one per joint (then equally spaced: each
+    after a count and its padding), else None.
     """
 
-    length: int
-    fixed: tuple[tuple[int, bytes], ...]
     spans: tuple[tuple[int, int], ...]
     order: str
     frame_id: str
     names: list[str]
+    stride: int | None
+    pattern: re.Pattern
 
     @classmethod
     def parse(cls, data: bytes) -> tuple['_JointStateLayout', JointStateFields]:
@@ -223,21 +230,22 @@ class _JointStateLayout:
             array = reader.doubles()
             values.append(array)
             spans.append((reader.offset - 8 * array.size, array.size))
-        fixed, start = [], 0
+        pattern, start = [], 0
         for cut, size in sorted([(_ORIGIN, _STAMP_SIZE), *((o, 8 * c) for o, c in spans),
                                  *reader.padding]):
-            if cut > start:
-                fixed.append((start, data[start:cut]))
+            pattern += (re.escape(data[start:cut]), b'.{%d}' % size)
             start = cut + size
-        if start < len(data):
-            fixed.append((start, data[start:]))
-        layout = cls(len(data), tuple(fixed), tuple(spans), reader.order, frame_id, names)
+        pattern.append(re.escape(data[start:]))
+        (first, count), (second, _), (third, _) = spans
+        even = (count > 0 and all(c == count for _, c in spans)
+                and second - first == third - second)
+        layout = cls(tuple(spans), reader.order, frame_id, names,
+                     second - first if even else None, re.compile(b''.join(pattern), re.DOTALL))
         return layout, JointStateFields(stamp, frame_id, names, *values)
 
     def matches(self, data: bytes) -> bool:
         """Whether a message has this layout: its length and all fixed bytes."""
-        return len(data) == self.length and all(
-            data.startswith(run, offset) for offset, run in self.fixed)
+        return self.pattern.fullmatch(data) is not None
 
 
 class JointStateDecoder:
@@ -246,7 +254,9 @@ class JointStateDecoder:
 
     A message is read field by field once; the following ones with the same
     bytes but for the stamp and the values (the names, the counts) are read at
-    the offsets found then: 4 us instead of 18 us at 1 kHz (bench messages).
+    the offsets found then, the 1 kHz stream's three value fields as one view:
+    4 us a message back to back (13 us before that view and the one-match
+    layout check, docs/realtime.md, seventh session).
     """
 
     def __init__(self):
@@ -260,6 +270,10 @@ class JointStateDecoder:
             return fields
         stamp = struct.unpack_from(layout.order + 'iI', data, _ORIGIN)
         dtype = layout.order + 'f8'
+        if layout.stride is not None:  # the 1 kHz stream: one view for the three fields
+            offset, count = layout.spans[0]
+            values = np.ndarray((_VALUE_FIELDS, count), dtype, data, offset, (layout.stride, 8))
+            return JointStateFields(stamp, layout.frame_id, layout.names, *values, values)
         return JointStateFields(stamp, layout.frame_id, layout.names, *(
             np.frombuffer(data, dtype, count, offset) for offset, count in layout.spans))
 
@@ -271,11 +285,12 @@ class JointStateEncoder:
         self._after_stamp = _frame_and_names(frame_id, tuple(names))
         self._joints = len(names)
         zeros = np.zeros(self._joints)
-        template = self._write((0, 0), zeros, zeros, zeros)
-        spans = _JointStateLayout.parse(template)[0].spans
-        # with one value per joint in each field: the bytes before each field's values
-        starts = [_ORIGIN + _STAMP_SIZE, *(offset + 8 * count for offset, count in spans)]
-        self._between = [template[a:offset] for a, (offset, _) in zip(starts, spans)]
+        # a message with one value per joint in each field, written over for each call
+        self._message = bytearray(self._write((0, 0), zeros, zeros, zeros))
+        layout = _JointStateLayout.parse(bytes(self._message))[0]
+        (offset, count), stride = layout.spans[0], layout.stride
+        self._values = None if stride is None else np.ndarray(
+            (_VALUE_FIELDS, count), '<f8', self._message, offset, (stride, 8))
 
     def __call__(self, stamp: float | tuple[int, int], position, velocity=(),
                  effort=()) -> bytes:
@@ -285,14 +300,14 @@ class JointStateEncoder:
         stamp: s, or exact (sec, nanosec); position, velocity, effort: (k,) in
         the order of the names, or empty.
         """
-        values = [np.asarray(v, '<f8') for v in (position, velocity, effort)]
-        if self._joints == 0 or any(v.shape != (self._joints,) for v in values):
-            return self._write(stamp, *values)
-        parts = [_ENCAPSULATION_LE, struct.pack(
-            '<iI', *(stamp if isinstance(stamp, tuple) else sec_nanosec(stamp)))]
-        for run, array in zip(self._between, values):
-            parts += (run, array.tobytes())
-        return b''.join(parts)
+        values = self._values
+        if values is None or not len(position) == len(velocity) == len(effort) == self._joints:
+            return self._write(stamp, *(np.asarray(v, '<f8')
+                                        for v in (position, velocity, effort)))
+        values[0], values[1], values[2] = position, velocity, effort
+        struct.pack_into('<iI', self._message, _ORIGIN,
+                         *(stamp if isinstance(stamp, tuple) else sec_nanosec(stamp)))
+        return bytes(self._message)
 
     def _write(self, stamp, position, velocity, effort) -> bytes:
         writer = CdrWriter()

@@ -64,6 +64,9 @@ def joint_state_arrays(msg: JointState | JointStateFields, names: list[str]):
     Raises ValueError for missing, unknown or repeated joints, length mismatches
     and non-finite values.
     """
+    block = getattr(msg, 'values', None)  # a decoded stream message: one check for all
+    if block is not None and msg.name == names and np.isfinite(block).all():
+        return msg.position, msg.velocity, msg.effort
     order = None  # the names in order: no reordering (the 1 kHz case)
     if list(msg.name) != names:
         index = {name: i for i, name in enumerate(msg.name)}
