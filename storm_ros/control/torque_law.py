@@ -70,6 +70,7 @@ class TorqueController:
         self.settings = settings
         self._kp, self._kd = np.array(settings.kp), np.array(settings.kd)
         self._effort_step = self.limits.effort_rate * self.timestep
+        self._lowest_effort = -self.limits.effort
 
     def reset(self, time: float, position, torque) -> None:
         """Hold position (n,) rad from time (s) on; torque (n,) Nm is the one applied now."""
@@ -148,9 +149,9 @@ class TorqueController:
         q_d, qd_d, qdd_d = self.desired(time)
         tau = (mass_matrix @ qdd_d + bias + self._kp * (q_d - position)
                + self._kd * (qd_d - velocity))
-        effort = self.limits.effort  # |self.torque| <= effort: the two ranges overlap
-        lower = np.maximum(self.torque - self._effort_step, -effort)
-        upper = np.minimum(self.torque + self._effort_step, effort)
+        # |self.torque| <= effort: the two ranges overlap
+        lower = np.maximum(self.torque - self._effort_step, self._lowest_effort)
+        upper = np.minimum(self.torque + self._effort_step, self.limits.effort)
         tau = np.minimum(np.maximum(tau, lower), upper)
         self.torque = tau
         return tau

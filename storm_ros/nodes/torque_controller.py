@@ -181,6 +181,7 @@ class TorqueControllerNode(Node):
         self._physics_steps = 0
         self._last_publish = -math.inf
         self._last_cloud_publish = -math.inf
+        self._outbox = []  # (publisher, message) made on the physics thread, not yet sent
         self._command_latency = deque(maxlen=200)  # sim time at receipt - command stamp, s
         self._camera_ms = float('nan')
         self._pacer = RealtimePacer(self.cell.simulator.timestep,
@@ -290,6 +291,7 @@ class TorqueControllerNode(Node):
                 self._ball_due.restart(self.cell.time)
             self._publish_state()
             self._publish_latched_cloud()
+            self._send_all()
             self._resets_pub.publish(Header(stamp=seconds_to_stamp(self.cell.time),
                                             frame_id=self.robot.base_link))
             done.set()
@@ -311,6 +313,7 @@ class TorqueControllerNode(Node):
         try:
             self._publish_state()
             self._publish_latched_cloud()
+            self._send_all()
             self._meter.restart(self._physics_steps, self.cell.time)
             self._pacer.start(self.cell.time)
             loop = self._lockstep if self.settings.mode == 'lockstep' else self._realtime
@@ -338,6 +341,7 @@ class TorqueControllerNode(Node):
             if remaining > 0:
                 if time.monotonic() - self._last_publish > RESEND_PERIOD:
                     self._publish_state(resend=True)
+                    self._send_all()
                 self._actions.run(timeout=min(remaining, QUEUE_POLL))
                 return
             self._pacer.start(cell.time)
@@ -348,6 +352,7 @@ class TorqueControllerNode(Node):
                     f'{gate.wait_limit(started)} s: running at wall-clock pace until one '
                     f'arrives{suffix}')
         self._advance()
+        self._send_all()
 
     def _held_for_frame(self) -> bool:
         """Wait a while for the last streamed frame to be settled; return whether it waits."""
@@ -385,12 +390,15 @@ class TorqueControllerNode(Node):
         One step at a time, the step from t runs when the wall clock is at
         t + timestep and applies the commands received by then. A burst keeps
         that: a command that comes in during the wait wakes the thread, which
-        runs the steps due before it, then hands it over.
+        runs the steps due before it, then hands it over. The messages of the
+        steps run go out together after the last: sending each between two
+        steps cost 10 % more per step (docs/realtime.md).
         """
         step = self._pacer.timestep
         for _ in range(self._pacer.due(self.cell.time)):
             self._actions.run(until=self.cell.time + step)
             self._advance()
+        self._send_all()
         self._actions.run(until=self.cell.time + step,
                           timeout=min(self._pacer.wait(self.cell.time), QUEUE_POLL))
 
@@ -409,9 +417,15 @@ class TorqueControllerNode(Node):
             if self.settings.mode == 'lockstep' and not self._command_gate.planner_absent:
                 self._frame_gate.published(cell.time)
 
+    def _send_all(self) -> None:
+        """Publish the messages the physics thread made, in the order made."""
+        for publisher, msg in self._outbox:
+            publisher.publish(msg)
+        self._outbox.clear()
+
     def _publish_state(self, resend: bool = False) -> None:
         """
-        Publish /joint_states for the current time, and /clock at a tick (resend: the same).
+        Queue /joint_states for the current time, and /clock at a tick (resend: the same).
 
         /clock goes out once per control tick, not per physics step: every node
         with use_sim_time subscribes it, and 1 kHz costs each of them a quarter
@@ -423,14 +437,15 @@ class TorqueControllerNode(Node):
             self._joint_state = self._encode_state(cell.time, position, velocity,
                                                    cell.simulator.torque)
             if cell.at_tick():
-                self._clock_msg.clock = seconds_to_stamp(cell.time)
-        self._state_pub.publish(self._joint_state)
+                # a new message: the one queued last may not have been sent yet
+                self._clock_msg = Clock(clock=seconds_to_stamp(cell.time))
+        self._outbox.append((self._state_pub, self._joint_state))
         if resend or cell.at_tick():
-            self._clock_pub.publish(self._clock_msg)
+            self._outbox.append((self._clock_pub, self._clock_msg))
         self._last_publish = time.monotonic()
 
     def _publish_ball(self) -> None:
-        """Publish the measured ball (base frame) and the true one (tray frame)."""
+        """Queue the measured ball (base frame) and the true one (tray frame)."""
         sim = self.cell.simulator
         stamp = seconds_to_stamp(self.cell.time)
         for publisher, frame, point in (
@@ -439,7 +454,7 @@ class TorqueControllerNode(Node):
             msg = PointStamped(point=Point(x=float(point[0]), y=float(point[1]),
                                            z=float(point[2])))
             msg.header.stamp, msg.header.frame_id = stamp, frame
-            publisher.publish(msg)
+            self._outbox.append((publisher, msg))
 
     def _render(self) -> DepthFrame:
         start = time.perf_counter()
@@ -457,7 +472,7 @@ class TorqueControllerNode(Node):
         msg.height, msg.width = frame.rows, frame.cols
         msg.row_step = msg.point_step * frame.cols
         msg.is_dense = False
-        self._cloud_pub.publish(msg)
+        self._outbox.append((self._cloud_pub, msg))
         return msg
 
     def _latency_values(self) -> dict:

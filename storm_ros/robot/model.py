@@ -42,6 +42,11 @@ class JointLimits:
         q = np.asarray(q)
         return ((q >= self.lower - tolerance) & (q <= self.upper + tolerance)).all(axis=-1)
 
+    def within(self, q, qd) -> bool:
+        """Whether q (n,) rad and qd (n,) rad/s are inside the position and velocity limits."""
+        return bool((q >= self.lower).all() and (q <= self.upper).all()
+                    and (abs(qd) <= self.velocity).all())
+
 
 @dataclass(frozen=True)
 class SphereModel:

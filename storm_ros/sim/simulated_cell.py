@@ -185,9 +185,7 @@ class SimulatedCell:
         self.counters['obstacle_contact'] += self.contacts.obstacle > 0
         self.counters['self_contact'] += self.contacts.self_collision > 0
         limits = self.robot.limits
-        self.counters['limit_violation'] += not (
-            limits.within_position(sim.arm_position)
-            and (np.abs(sim.arm_velocity) <= limits.velocity).all())
+        self.counters['limit_violation'] += not limits.within(sim.arm_position, sim.arm_velocity)
         if self._has_ball:
             self.ball_off_tray_steps += not sim.ball_on_tray()
 
