@@ -34,21 +34,23 @@ class JointCommand:
 
     def __post_init__(self):
         """Raise ValueError for non-finite values, mismatched shapes or unordered times."""
-        arrays = [np.atleast_2d(np.asarray(getattr(self, name), float))
+        # ndarray methods, not numpy's functions: a command is checked twice per plan
+        arrays = [np.asarray(getattr(self, name), float)
                   for name in ('position', 'velocity', 'acceleration')]
-        times = np.atleast_1d(np.asarray(self.stamp if self.times is None else self.times,
-                                         float))
+        arrays = [a[None] if a.ndim == 1 else a for a in arrays]
+        times = np.asarray(self.stamp if self.times is None else self.times, float).reshape(-1)
         shape = arrays[0].shape
         if len(shape) != 2 or shape[0] == 0 or any(a.shape != shape for a in arrays):
             raise ValueError('position, velocity and acceleration need one value per joint '
                              'and point')
         if times.shape != (shape[0],):
             raise ValueError(f'{times.size} point times for {shape[0]} points')
-        for name, values in (('stamp', self.stamp), ('times', times), ('position', arrays[0]),
-                             ('velocity', arrays[1]), ('acceleration', arrays[2])):
-            if not np.all(np.isfinite(values)):
+        for name, values in (('stamp', np.asarray(self.stamp)), ('times', times),
+                             ('position', arrays[0]), ('velocity', arrays[1]),
+                             ('acceleration', arrays[2])):
+            if not np.isfinite(values).all():
                 raise ValueError(f'{name} has NaN or infinite values')
-        if np.any(np.diff(times) <= 0):
+        if (times[1:] <= times[:-1]).any():
             raise ValueError('point times are not strictly increasing')
         if times[0] < self.stamp - 1e-9:
             raise ValueError('a point is due before the stamp')

@@ -318,6 +318,7 @@ class JointStateEncoder:
         return writer.data()
 
 
+@functools.lru_cache(maxsize=8)
 def _point_dtype(joints: int, order: str = '<') -> np.dtype:
     """
     Return the layout of a JointTrajectoryPoint starting 4 bytes past an 8-byte boundary.
@@ -400,8 +401,8 @@ def decode_trajectory(data: bytes) -> TrajectoryFields:
 
 def _all_full(records: np.ndarray, joints: int) -> bool:
     """Return whether every point record has all three fields and no efforts."""
-    return bool(np.all(records['effort_count'] == 0) and all(
-        np.all(records[key] == joints) for key in ('q_count', 'qd_count', 'qdd_count')))
+    return bool((records['effort_count'] == 0).all() and all(
+        (records[key] == joints).all() for key in ('q_count', 'qd_count', 'qdd_count')))
 
 
 def encode_trajectory(stamp: float, names, times, position, velocity, acceleration,

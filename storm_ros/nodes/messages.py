@@ -36,17 +36,20 @@ def trajectory_to_command(data: bytes, names: list[str]) -> JointCommand:
     wrong lengths, non-finite values or times that do not increase.
     """
     msg = decode_trajectory(data)
+    if not msg.time_from_start.size:
+        raise ValueError('no trajectory points')
+    times = msg.stamp + msg.time_from_start
+    if msg.joint_names == names:  # the planner's order: no reordering
+        return JointCommand(msg.stamp, msg.positions, msg.velocities, msg.accelerations, times)
     index = {name: i for i, name in enumerate(msg.joint_names)}
     unknown = sorted(set(index) - set(names))
     missing = [name for name in names if name not in index]
     if unknown or missing or len(index) != len(msg.joint_names):
         raise ValueError(f'joint names: missing {missing}, unknown {unknown}, '
                          f'{len(msg.joint_names) - len(index)} repeated')
-    if not msg.time_from_start.size:
-        raise ValueError('no trajectory points')
     order = [index[name] for name in names]
     return JointCommand(msg.stamp, msg.positions[:, order], msg.velocities[:, order],
-                        msg.accelerations[:, order], times=msg.stamp + msg.time_from_start)
+                        msg.accelerations[:, order], times)
 
 
 def command_to_cdr(command: JointCommand, names: list[str], frame_id: str = '') -> bytes:
