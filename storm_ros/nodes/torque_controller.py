@@ -181,7 +181,7 @@ class TorqueControllerNode(Node):
         self._physics_steps = 0
         self._last_publish = -math.inf
         self._last_cloud_publish = -math.inf
-        self._outbox = []  # (publisher, message) made on the physics thread, not yet sent
+        self._staged = []  # (publisher, message) made on the physics thread, not yet sent
         self._command_latency = deque(maxlen=200)  # sim time at receipt - command stamp, s
         self._camera_ms = float('nan')
         self._pacer = RealtimePacer(self.cell.simulator.timestep,
@@ -289,9 +289,9 @@ class TorqueControllerNode(Node):
             self._camera_due.restart(self.cell.time)
             if self._has_ball:
                 self._ball_due.restart(self.cell.time)
-            self._publish_state()
-            self._publish_latched_cloud()
-            self._send_all()
+            self._stage_state()
+            self._stage_latched_cloud()
+            self._send_staged()
             self._resets_pub.publish(Header(stamp=seconds_to_stamp(self.cell.time),
                                             frame_id=self.robot.base_link))
             done.set()
@@ -311,9 +311,9 @@ class TorqueControllerNode(Node):
 
     def _run(self) -> None:
         try:
-            self._publish_state()
-            self._publish_latched_cloud()
-            self._send_all()
+            self._stage_state()
+            self._stage_latched_cloud()
+            self._send_staged()
             self._meter.restart(self._physics_steps, self.cell.time)
             self._pacer.start(self.cell.time)
             loop = self._lockstep if self.settings.mode == 'lockstep' else self._realtime
@@ -340,8 +340,8 @@ class TorqueControllerNode(Node):
             remaining = gate.remaining(cell.time, started, self._well_formed_commands())
             if remaining > 0:
                 if time.monotonic() - self._last_publish > RESEND_PERIOD:
-                    self._publish_state(resend=True)
-                    self._send_all()
+                    self._stage_state(resend=True)
+                    self._send_staged()
                 self._actions.run(timeout=min(remaining, QUEUE_POLL))
                 return
             self._pacer.start(cell.time)
@@ -352,7 +352,7 @@ class TorqueControllerNode(Node):
                     f'{gate.wait_limit(started)} s: running at wall-clock pace until one '
                     f'arrives{suffix}')
         self._advance()
-        self._send_all()
+        self._send_staged()
 
     def _held_for_frame(self) -> bool:
         """Wait a while for the last streamed frame to be settled; return whether it waits."""
@@ -398,7 +398,7 @@ class TorqueControllerNode(Node):
         for _ in range(self._pacer.due(self.cell.time)):
             self._actions.run(until=self.cell.time + step)
             self._advance()
-        self._send_all()
+        self._send_staged()
         self._actions.run(until=self.cell.time + step,
                           timeout=min(self._pacer.wait(self.cell.time), QUEUE_POLL))
 
@@ -407,25 +407,25 @@ class TorqueControllerNode(Node):
         cell.step()
         self._physics_steps += 1
         if self._has_ball and self._ball_due.due(cell.time, 1.0 / self.settings.ball_rate):
-            self._publish_ball()  # before the state: the planner's tick then sees it
-        self._publish_state()
+            self._stage_ball()  # before the state: the planner's tick then sees it
+        self._stage_state()
         if (self.settings.camera_mode == 'stream'
                 and self._camera_due.due(cell.time, 1.0 / self.settings.camera_rate)
                 and self._cloud_pub.get_subscription_count()):
-            self._last_cloud = self._publish_cloud(self._render())
+            self._last_cloud = self._stage_cloud(self._render())
             self._last_cloud_publish = time.monotonic()
             if self.settings.mode == 'lockstep' and not self._command_gate.planner_absent:
                 self._frame_gate.published(cell.time)
 
-    def _send_all(self) -> None:
-        """Publish the messages the physics thread made, in the order made."""
-        for publisher, msg in self._outbox:
+    def _send_staged(self) -> None:
+        """Publish the messages staged on the physics thread, in the order made."""
+        for publisher, msg in self._staged:
             publisher.publish(msg)
-        self._outbox.clear()
+        self._staged.clear()
 
-    def _publish_state(self, resend: bool = False) -> None:
+    def _stage_state(self, resend: bool = False) -> None:
         """
-        Queue /joint_states for the current time, and /clock at a tick (resend: the same).
+        Stage /joint_states for the current time, and /clock at a tick (resend: the same).
 
         /clock goes out once per control tick, not per physics step: every node
         with use_sim_time subscribes it, and 1 kHz costs each of them a quarter
@@ -439,13 +439,13 @@ class TorqueControllerNode(Node):
             if cell.at_tick():
                 # a new message: the one queued last may not have been sent yet
                 self._clock_msg = Clock(clock=seconds_to_stamp(cell.time))
-        self._outbox.append((self._state_pub, self._joint_state))
+        self._staged.append((self._state_pub, self._joint_state))
         if resend or cell.at_tick():
-            self._outbox.append((self._clock_pub, self._clock_msg))
+            self._staged.append((self._clock_pub, self._clock_msg))
         self._last_publish = time.monotonic()
 
-    def _publish_ball(self) -> None:
-        """Queue the measured ball (base frame) and the true one (tray frame)."""
+    def _stage_ball(self) -> None:
+        """Stage the measured ball (base frame) and the true one (tray frame)."""
         sim = self.cell.simulator
         stamp = seconds_to_stamp(self.cell.time)
         for publisher, frame, point in (
@@ -454,7 +454,7 @@ class TorqueControllerNode(Node):
             msg = PointStamped(point=Point(x=float(point[0]), y=float(point[1]),
                                            z=float(point[2])))
             msg.header.stamp, msg.header.frame_id = stamp, frame
-            self._outbox.append((publisher, msg))
+            self._staged.append((publisher, msg))
 
     def _render(self) -> DepthFrame:
         start = time.perf_counter()
@@ -462,17 +462,17 @@ class TorqueControllerNode(Node):
         self._camera_ms = (time.perf_counter() - start) * 1e3
         return frame
 
-    def _publish_latched_cloud(self) -> None:
+    def _stage_latched_cloud(self) -> None:
         if self.settings.camera_mode == 'latched':
-            self._publish_cloud(self._render())
+            self._stage_cloud(self._render())
 
-    def _publish_cloud(self, frame: DepthFrame) -> PointCloud2:
+    def _stage_cloud(self, frame: DepthFrame) -> PointCloud2:
         camera: CameraSettings = self._camera_params.current
         msg = xyz_to_cloud(frame.points, camera.frame_id, seconds_to_stamp(self.cell.time))
         msg.height, msg.width = frame.rows, frame.cols
         msg.row_step = msg.point_step * frame.cols
         msg.is_dense = False
-        self._outbox.append((self._cloud_pub, msg))
+        self._staged.append((self._cloud_pub, msg))
         return msg
 
     def _latency_values(self) -> dict:
