@@ -247,6 +247,12 @@ class _JointStateLayout:
         """Whether a message has this layout: its length and all fixed bytes."""
         return self.pattern.fullmatch(data) is not None
 
+    def values(self, buffer) -> np.ndarray:
+        """Return the (3, n) view of the three value fields in a message's buffer (stride set)."""
+        offset, count = self.spans[0]
+        return np.ndarray((_VALUE_FIELDS, count), self.order + 'f8', buffer, offset,
+                          (self.stride, 8))
+
 
 class JointStateDecoder:
     """
@@ -269,13 +275,12 @@ class JointStateDecoder:
             self._layout, fields = _JointStateLayout.parse(data)
             return fields
         stamp = struct.unpack_from(layout.order + 'iI', data, _ORIGIN)
-        dtype = layout.order + 'f8'
         if layout.stride is not None:  # the 1 kHz stream: one view for the three fields
-            offset, count = layout.spans[0]
-            values = np.ndarray((_VALUE_FIELDS, count), dtype, data, offset, (layout.stride, 8))
+            values = layout.values(data)
             return JointStateFields(stamp, layout.frame_id, layout.names, *values, values)
         return JointStateFields(stamp, layout.frame_id, layout.names, *(
-            np.frombuffer(data, dtype, count, offset) for offset, count in layout.spans))
+            np.frombuffer(data, layout.order + 'f8', count, offset)
+            for offset, count in layout.spans))
 
 
 class JointStateEncoder:
@@ -288,9 +293,7 @@ class JointStateEncoder:
         # a message with one value per joint in each field, written over for each call
         self._message = bytearray(self._write((0, 0), zeros, zeros, zeros))
         layout = _JointStateLayout.parse(bytes(self._message))[0]
-        (offset, count), stride = layout.spans[0], layout.stride
-        self._values = None if stride is None else np.ndarray(
-            (_VALUE_FIELDS, count), '<f8', self._message, offset, (stride, 8))
+        self._values = None if layout.stride is None else layout.values(self._message)
 
     def __call__(self, stamp: float | tuple[int, int], position, velocity=(),
                  effort=()) -> bytes:
