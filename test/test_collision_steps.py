@@ -7,8 +7,11 @@ import pytest
 from storm_ros.collision.scene_grid import DistanceGrid
 from storm_ros.mpc.costs.collision_steps import CollisionSteps, lever_arms
 from storm_ros.mpc.costs.scene_collision import SceneCollisionCost, SceneCollisionSettings
+from storm_ros.mpc.mppi_settings import CollisionSettings, MPPISettings
+from storm_ros.mpc.planner import Planner
 from storm_ros.mpc.rollout import integrate
 from storm_ros.mpc.schedule import time_steps
+from storm_ros.settings import updated
 import torch
 
 pytestmark = pytest.mark.usefixtures('one_thread')
@@ -65,3 +68,46 @@ def test_a_contact_between_checked_steps_is_caught_by_the_sweep(robot, kinematic
     assert scene(checked)[:, owner][0, 2] == 1, 'the sweep catches the block between checks'
     unswept = dataclasses.replace(checked, sphere_inflation=torch.zeros(()))
     assert scene(unswept)[:, owner][0].sum() == 0, 'without the sweep it slips through'
+
+
+def test_a_batch_of_rollouts_gets_each_rollouts_own_checked_steps(robot, kinematics):
+    """K rollouts at once (the planner's batch-last layout) equal each rollout alone."""
+    dt = time_steps(12, 0.02, 6, 0.1)
+    q0 = torch.as_tensor(robot.ready)
+    accelerations = torch.as_tensor(np.random.default_rng(3).normal(0.0, 4.0, (5, 12, robot.dof)))
+    steps = CollisionSteps(kinematics)
+
+    def checked_steps(qdd):
+        rollout = integrate(q0, torch.zeros_like(q0), qdd, dt)
+        rollout.kinematics = kinematics(rollout.q.reshape(-1, robot.dof), jacobian=False,
+                                        spheres=False)
+        return steps(rollout, 3, 2)[0]
+
+    batch = checked_steps(accelerations)
+    assert batch.shape == (5, 8), 'steps 0-2, 4, 6, 8, 10 and the last'
+    assert batch.sphere_inflation.shape == (40, len(robot.spheres.link))
+    for k in range(5):
+        alone = checked_steps(accelerations[k:k + 1])
+        rows = slice(8 * k, 8 * k + 8)
+        torch.testing.assert_close(batch.q[k], alone.q[0])
+        torch.testing.assert_close(batch.kinematics.sphere_centers[rows],
+                                   alone.kinematics.sphere_centers)
+        torch.testing.assert_close(batch.sphere_inflation[rows], alone.sphere_inflation)
+        torch.testing.assert_close(batch.self_inflation[k], alone.self_inflation[0])
+    assert batch.self_inflation[:, 3:7].min() > 0, 'steps 4-10 stand for their neighbours'
+    assert batch.self_inflation[:, [0, 1, 2, 7]].max() == 0, 'the others only for themselves'
+
+
+def test_the_planner_plans_with_a_collision_step_stride(robot):
+    settings = updated(MPPISettings.defaults(), {
+        'num_particles': 40, 'collision_step_stride': 2}, start_up=True)
+    planner = Planner(settings, dataclasses.replace(CollisionSettings.defaults(),
+                                                    compile_kernels=False), robot)
+    block = DistanceGrid.from_points(np.array([[0.45, 0.0, 0.4]]), (-1.0, -1.0, -0.2),
+                                     (1.2, 1.0, 1.2), 0.02)
+    planner.set_scene(block.distances, block.lower, block.resolution, block.occupied)
+    planner.controller.set_goal([0.4, 0.3, 0.4], [1.0, 0.0, 0.0, 0.0])
+    zeros = np.zeros(robot.dof)
+    plan = planner.step(1.0, robot.ready, zeros, zeros)
+    assert {'self_collision', 'scene_collision'} <= set(plan.costs)
+    assert np.isfinite(plan.total_cost)

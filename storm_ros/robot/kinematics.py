@@ -145,10 +145,13 @@ class FramePoses:
         joint_origin, which only Jacobians read, are None. Selecting along the
         horizon axis of a (4, 3, K, H) view is what keeps it cheap (measured,
         200 x 30, 16 of 30 steps, 8 frames: 0.96 ms against 3.61 ms for the
-        same columns picked from the flat batch).
+        same columns picked from the flat batch), and ``gather`` does it 3x
+        faster than ``index_select`` (one frame, 500 x 30, 17 steps, one
+        thread: 80 against 235 us, family 25 model 1 EPYC).
         """
-        return FramePoses([pose.view(4, 3, particles, horizon).index_select(3, checked)
-                           .reshape(4, 3, -1) for pose in self.pose], None, None)
+        index = checked.expand(4, 3, particles, len(checked))
+        return FramePoses([torch.gather(pose.view(4, 3, particles, horizon), 3, index)
+                           .view(4, 3, -1) for pose in self.pose], None, None)
 
     def matrices(self) -> tuple[torch.Tensor, torch.Tensor]:
         """Return every frame's rotation (F, B, 3, 3) and position (F, B, 3), as views."""

@@ -148,24 +148,24 @@ class CollisionSteps:
         """
         k, h = rollout.shape
         checked, owner = self.layout(h, first, stride)
-        n = rollout.q.shape[-1]
         whole = rollout.kinematics
-        if len(checked) == h and whole.sphere_centers is not None:
-            kinematics = whole
-            q = rollout.q
-        else:
-            q = rollout.q[:, checked]
-            frames = whole.frames.steps(k, h, checked)
-            kinematics = KinematicsResult(None, None, self.kinematics.sphere_centers(frames),
-                                          frames)
         if len(checked) == h:
-            sphere_inflation = torch.zeros((), dtype=q.dtype, device=q.device)
-            self_inflation = sphere_inflation
-        else:
-            swing = (rollout.q - q[:, owner]).abs_()
-            largest = torch.zeros_like(q).scatter_reduce_(
-                1, owner[None, :, None].expand(k, h, n), swing, 'amax')
-            flat = largest.view(-1, n)
-            sphere_inflation = flat @ self._levers
-            self_inflation = (flat @ self._self_levers).view(k, -1)
+            if whole.sphere_centers is None:
+                whole = KinematicsResult(None, None, self.kinematics.sphere_centers(whole.frames),
+                                         whole.frames)
+            zero = torch.zeros((), dtype=rollout.q.dtype, device=rollout.q.device)
+            return CheckedRollout(rollout.q, whole, zero, zero), owner
+        # On the joints-first storage (n, K, H) of a Rollout's q (see integrate).
+        rows = rollout.q.permute(2, 0, 1)
+        n = rows.shape[0]
+        checked_rows = rows.index_select(2, checked)
+        swing = (rows - checked_rows.index_select(2, owner)).abs_()
+        largest = torch.zeros_like(checked_rows).scatter_reduce_(
+            2, owner.expand(n, k, h), swing, 'amax')
+        flat = largest.view(n, -1)
+        sphere_inflation = (self._levers.t() @ flat).t()
+        self_inflation = (self._self_levers @ flat).view(k, -1)
+        frames = whole.frames.steps(k, h, checked)
+        kinematics = KinematicsResult(None, None, self.kinematics.sphere_centers(frames), frames)
+        q = checked_rows.permute(1, 2, 0)
         return CheckedRollout(q, kinematics, sphere_inflation, self_inflation), owner
