@@ -155,7 +155,8 @@ class CollisionSteps:
                                          whole.frames)
             zero = torch.zeros((), dtype=rollout.q.dtype, device=rollout.q.device)
             return CheckedRollout(rollout.q, whole, zero, zero), owner
-        # On the joints-first storage (n, K, H) of a Rollout's q (see integrate).
+        # On the joints-first storage (n, K, H) under a Rollout's q (see integrate): its
+        # (K, C, n) views cannot be flattened to one row per configuration.
         rows = rollout.q.permute(2, 0, 1)
         n = rows.shape[0]
         checked_rows = rows.index_select(2, checked)
