@@ -8,14 +8,18 @@ as its API asks.
 
 The full stack is the planner as config/planner.yaml sets it: its
 self-collision model, the binary scene cost on the distance grid of the
-default scene (config/scene.yaml), every weight; with the time of each part
-of an iteration (sampling, rollout with kinematics, each cost term, the
-checked collision steps) at each torch thread count. The rest is the step
-minus those parts timed alone: the update, the plan, and what the parts
-cost more when they run together.
+default scene (config/scene.yaml), every weight; at each torch thread count,
+with the time of each part of an iteration (sampling, rollout with
+kinematics, the checked collision steps, each cost term, the plan) timed
+twice. Inside the steps, the medians of the parts and 'update', the step's
+median less theirs: the sum of the terms, the weights, the mean and noise
+update, the warm start's shift. Alone, each part called again on the same
+inputs, which are then in cache: at 500 x 30 those added up to 8.3 of a
+14.5 ms step on the 2-core AMD EPYC of docs/compute.md.
 """
 
 import dataclasses
+import time
 
 import numpy as np
 from storm_ros.collision.scene_grid import DistanceGrid
@@ -83,9 +87,59 @@ def full_stack_planner(robot: RobotModel, settings: MPPISettings) -> Planner:
     return planner
 
 
-def breakdown(controller: MPPIController, state: RobotState, step: Timing,
-              repeats: int) -> dict[str, float]:
-    """Return the median time (ms) of each part of one iteration; 'rest' = step - parts."""
+class _PartClock:
+    """Times (s) of the parts of the steps a controller runs while installed on it."""
+
+    METHODS = (('_sample', 'sampling'), ('rollout', 'rollout'), ('_plan', 'plan'))
+
+    def __init__(self, controller: MPPIController):
+        self.times: dict[str, list[float]] = {}
+        self._controller = controller
+        for name, label in self.METHODS:
+            setattr(controller, name, self._timed(getattr(controller, name), label))
+        # Building the deferred terms builds the collision terms' checked steps.
+        deferred = self._timed(controller.costs.deferred, 'collision steps')
+        controller.costs.deferred = lambda rollout: {
+            name: self._timed(call, name) for name, call in deferred(rollout).items()}
+
+    def _timed(self, function, label: str):
+        def timed(*args):
+            start = time.perf_counter()
+            result = function(*args)
+            self.times.setdefault(label, []).append(time.perf_counter() - start)
+            return result
+        return timed
+
+    def remove(self) -> None:
+        """Put the controller's own methods back."""
+        for name, _ in self.METHODS:
+            delattr(self._controller, name)
+        del self._controller.costs.deferred
+
+    def medians_ms(self) -> dict[str, float]:
+        return {label: 1e3 * float(np.median(times)) for label, times in self.times.items()}
+
+
+def in_the_step(planner: Planner, state: RobotState, repeats: int) -> tuple[Timing, dict]:
+    """Time ``repeats`` planner steps; return their Timing and each part's median (ms) in them."""
+    clock = iter(range(10 ** 9))
+
+    def step():
+        planner.step(0.01 * next(clock), state.q, state.qd, state.qdd)
+    for _ in range(5):  # warm-up
+        step()
+    parts = _PartClock(planner.controller)
+    try:
+        timing = measure(step, repeats, warmup=0)
+    finally:
+        parts.remove()
+    medians = parts.medians_ms()
+    medians['update'] = timing.median_ms - sum(medians.values())
+    return timing, medians
+
+
+def alone(controller: MPPIController, state: RobotState, repeats: int) -> dict[str, float]:
+    """Return the median time (ms) of each part of one iteration, each called on its own."""
     s = controller.settings
     with torch.inference_mode():
         qd0 = controller._tensor(state.qd)
@@ -98,9 +152,11 @@ def breakdown(controller: MPPIController, state: RobotState, step: Timing,
             parts['collision steps'] = lambda: costs.collision_steps(
                 rollout, s.collision_first_steps, s.collision_step_stride)
         parts.update(costs.deferred(rollout))
-        times = {name: measure(call, repeats).median_ms for name, call in parts.items()}
-    times['rest'] = step.median_ms - sum(times.values())
-    return times
+        return {name: measure(call, repeats).median_ms for name, call in parts.items()}
+
+
+def _listed(times_ms: dict[str, float]) -> str:
+    return '  '.join(f'{name} {ms:.2f}' for name, ms in times_ms.items())
 
 
 def run_full_stack(args, robot: RobotModel, defaults: MPPISettings,
@@ -117,12 +173,11 @@ def run_full_stack(args, robot: RobotModel, defaults: MPPISettings,
                                            horizon=args.horizon,
                                            max_particles=max(particles, defaults.max_particles))
             planner = full_stack_planner(robot, settings)
-            clock = iter(range(10 ** 9))
-            step = measure(lambda: planner.step(0.01 * next(clock), state.q, state.qd,
-                                                state.qdd), args.repeats)
-            parts = breakdown(planner.controller, state, step, max(10, args.repeats // 2))
+            step, parts = in_the_step(planner, state, args.repeats)
             print(f'threads {threads}  particles {particles:5d}  full stack   {step}')
-            print('    ' + '  '.join(f'{name} {ms:.2f}' for name, ms in parts.items()))
+            lone = alone(planner.controller, state, max(10, args.repeats // 2))
+            print(f'    in the step: {_listed(parts)}')
+            print(f'    alone ({sum(lone.values()):.2f} in all): {_listed(lone)}')
 
 
 def run(args) -> None:
