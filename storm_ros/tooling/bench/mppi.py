@@ -11,11 +11,12 @@ self-collision model, the binary scene cost on the distance grid of the
 default scene (config/scene.yaml), every weight; at each torch thread count,
 with the time of each part of an iteration (sampling, rollout with
 kinematics, the checked collision steps, each cost term, the plan) timed
-twice. Inside the steps, the medians of the parts and 'update', the step's
+twice. Inside the steps, the medians of the parts and 'rest', the step's
 median less theirs: the sum of the terms, the weights, the mean and noise
-update, the warm start's shift. Alone, each part called again on the same
-inputs, which are then in cache: at 500 x 30 those added up to 8.3 of a
-14.5 ms step on the 2-core AMD EPYC of docs/compute.md.
+update, the warm start's shift, the planner's start state and its command
+(0.8-1.3 ms at 200-500 particles on the 2-core AMD EPYC of docs/compute.md).
+Alone, each part called again on the same inputs, which are then in cache:
+at 500 x 30 those added up to 8.3 of a 14.5 ms step there.
 """
 
 import dataclasses
@@ -134,7 +135,7 @@ def in_the_step(planner: Planner, state: RobotState, repeats: int) -> tuple[Timi
     finally:
         parts.remove()
     medians = parts.medians_ms()
-    medians['update'] = timing.median_ms - sum(medians.values())
+    medians['rest'] = timing.median_ms - sum(medians.values())
     return timing, medians
 
 
