@@ -289,9 +289,7 @@ class TorqueControllerNode(Node):
             self._camera_due.restart(self.cell.time)
             if self._has_ball:
                 self._ball_due.restart(self.cell.time)
-            self._stage_state()
-            self._stage_latched_cloud()
-            self._send_staged()
+            self._send_start()
             self._resets_pub.publish(Header(stamp=seconds_to_stamp(self.cell.time),
                                             frame_id=self.robot.base_link))
             done.set()
@@ -311,9 +309,7 @@ class TorqueControllerNode(Node):
 
     def _run(self) -> None:
         try:
-            self._stage_state()
-            self._stage_latched_cloud()
-            self._send_staged()
+            self._send_start()
             self._meter.restart(self._physics_steps, self.cell.time)
             self._pacer.start(self.cell.time)
             loop = self._lockstep if self.settings.mode == 'lockstep' else self._realtime
@@ -416,6 +412,12 @@ class TorqueControllerNode(Node):
             self._last_cloud_publish = time.monotonic()
             if self.settings.mode == 'lockstep' and not self._command_gate.planner_absent:
                 self._frame_gate.published(cell.time)
+
+    def _send_start(self) -> None:
+        """Send what is staged, then the state and a latched cloud (the start or a reset)."""
+        self._stage_state()
+        self._stage_latched_cloud()
+        self._send_staged()
 
     def _send_staged(self) -> None:
         """Publish the messages staged on the physics thread, in the order made."""
