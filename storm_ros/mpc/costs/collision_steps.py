@@ -151,8 +151,7 @@ class CollisionSteps:
         whole = rollout.kinematics
         if len(checked) == h:
             if whole.sphere_centers is None:
-                whole = KinematicsResult(None, None, self.kinematics.sphere_centers(whole.frames),
-                                         whole.frames)
+                whole = self._with_centres(whole.frames)
             zero = torch.zeros((), dtype=rollout.q.dtype, device=rollout.q.device)
             return CheckedRollout(rollout.q, whole, zero, zero), owner
         # On the joints-first storage (n, K, H) under a Rollout's q (see integrate): its
@@ -166,7 +165,10 @@ class CollisionSteps:
         flat = largest.view(n, -1)
         sphere_inflation = (self._levers.t() @ flat).t()
         self_inflation = (self._self_levers @ flat).view(k, -1)
-        frames = whole.frames.steps(k, h, checked)
-        kinematics = KinematicsResult(None, None, self.kinematics.sphere_centers(frames), frames)
+        kinematics = self._with_centres(whole.frames.steps(k, h, checked))
         q = checked_rows.permute(1, 2, 0)
         return CheckedRollout(q, kinematics, sphere_inflation, self_inflation), owner
+
+    def _with_centres(self, frames) -> KinematicsResult:
+        """Return the kinematics of FramePoses holding only them and their sphere centres."""
+        return KinematicsResult(None, None, self.kinematics.sphere_centers(frames), frames)
