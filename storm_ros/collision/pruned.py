@@ -66,8 +66,8 @@ def select_pairs(robot: RobotModel, q: np.ndarray, labels: np.ndarray,
     """
     first, second, _ = robot.spheres.self_collision_sphere_pairs()
     kinematics = robot.kinematics()
-    pairs = (torch.as_tensor(first), torch.as_tensor(second),
-             radius_sums(kinematics.sphere_radius, first, second))
+    index = torch.as_tensor(np.stack([first, second], axis=1))
+    pairs = (index, radius_sums(kinematics.sphere_radius, index))
     used = np.zeros(len(first), bool)
     with torch.inference_mode():
         for start in tqdm(range(0, len(q), batch), desc='pairs', unit='batch',
@@ -109,24 +109,28 @@ def load_pairs(robot: RobotModel, path: str | Path | None = None) -> np.ndarray:
     return pairs
 
 
-def radius_sums(radius: torch.Tensor, first, second) -> torch.Tensor:
-    """Return r_a + r_b (P, 1) m of the pairs (first (P,), second (P,)) of radii (S,) m."""
-    return (radius[first] + radius[second])[:, None]
+def radius_sums(radius: torch.Tensor, pairs: torch.Tensor) -> torch.Tensor:
+    """Return r_a + r_b (P, 1) m of the sphere index pairs (P, 2) of radii (S,) m."""
+    return (radius[pairs[:, 0]] + radius[pairs[:, 1]])[:, None]
 
 
-def pair_penetrations(rows: torch.Tensor, first: torch.Tensor, second: torch.Tensor,
+def pair_penetrations(rows: torch.Tensor, pairs: torch.Tensor,
                       radius_sum: torch.Tensor) -> torch.Tensor:
     """
     Return r_a + r_b - |c_a - c_b| (P, B) m of each pair.
 
-    rows: sphere centres (S, 3, B) m; first, second: the sphere indices (P,)
-    of the pairs; radius_sum (P, 1) m (``radius_sums``).
+    rows: sphere centres (S, 3, B) m; pairs: sphere indices (P, 2), contiguous;
+    radius_sum (P, 1) m (``radius_sums``).
     """
-    delta = (rows.index_select(0, first) - rows.index_select(0, second)).square()
+    # Compiled, the two index columns must stay strided views: from contiguous
+    # (P,) indices inductor vectorises over the pairs with emulated gathers
+    # instead of over the batch, 10-15x slower (15,000 configurations: 30
+    # against 2.9 ms, one thread).
+    delta = (rows.index_select(0, pairs[:, 0]) - rows.index_select(0, pairs[:, 1])).square()
     return radius_sum - (delta[:, 0] + delta[:, 1] + delta[:, 2]).sqrt()
 
 
-def largest_pair_penetration(rows: torch.Tensor, first: torch.Tensor, second: torch.Tensor,
+def largest_pair_penetration(rows: torch.Tensor, pairs: torch.Tensor,
                              radius_sum: torch.Tensor) -> torch.Tensor:
     """
     Return the largest of ``pair_penetrations`` (B,) m.
@@ -135,7 +139,7 @@ def largest_pair_penetration(rows: torch.Tensor, first: torch.Tensor, second: to
     loop (6,000 configurations: 0.8 ms, against 3.8 ms for the in-place
     form), while eagerly in-place would be only 15 % faster.
     """
-    return pair_penetrations(rows, first, second, radius_sum).amax(0)
+    return pair_penetrations(rows, pairs, radius_sum).amax(0)
 
 
 class PrunedSelfCollision(SelfCollisionModel):
@@ -151,9 +155,8 @@ class PrunedSelfCollision(SelfCollisionModel):
         self.kinematics = robot.kinematics(device, dtype)
         self.sphere_count = len(robot.spheres.link)
         device = self.kinematics.device
-        self._first = torch.as_tensor(pairs[:, 0], device=device)
-        self._second = torch.as_tensor(pairs[:, 1], device=device)
-        self._radius_sum = radius_sums(self.kinematics.sphere_radius, self._first, self._second)
+        self._pairs = torch.as_tensor(np.ascontiguousarray(pairs), device=device)
+        self._radius_sum = radius_sums(self.kinematics.sphere_radius, self._pairs)
         self._kernel = CompiledKernel(largest_pair_penetration, compile_kernel, logger)
 
     @classmethod
@@ -176,7 +179,7 @@ class PrunedSelfCollision(SelfCollisionModel):
     @property
     def pair_count(self) -> int:
         """Return the number of sphere pairs checked."""
-        return len(self._first)
+        return len(self._pairs)
 
     def penetration(self, q: torch.Tensor,
                     sphere_centers: torch.Tensor | None = None) -> torch.Tensor:
@@ -196,7 +199,7 @@ class PrunedSelfCollision(SelfCollisionModel):
             raise ValueError(f'sphere_centers must be ({batch}, {self.sphere_count}, 3), '
                              f'got {tuple(sphere_centers.shape)}')
         rows = sphere_centers.permute(1, 2, 0)
-        pairs = (self._first, self._second, self._radius_sum)
+        pairs = (self._pairs, self._radius_sum)
         if self._kernel.compiled:
             return self._kernel(rows, *pairs).view(q.shape[:-1])
         parts = [largest_pair_penetration(rows[..., start:start + CHUNK], *pairs)
