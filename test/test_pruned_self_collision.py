@@ -8,11 +8,13 @@ from storm_ros.collision.analytic import AnalyticSelfCollision
 from storm_ros.collision.dataset import make_dataset
 from storm_ros.collision.factory import make_self_collision
 from storm_ros.collision.pruned import (
-    load_pairs, PairsError, PRUNE_BAND, PrunedSelfCollision, save_pairs, select_pairs)
+    bounding_clusters, CLUSTER_RADIUS, load_pairs, PairsError, PRUNE_BAND, PrunedSelfCollision,
+    save_pairs, select_pairs)
 from storm_ros.collision.train import TrainConfig
 from storm_ros.robot.model import RobotModel, SphereModel
 from storm_ros.runtime import CompiledKernel
 import torch
+from torch._dynamo.utils import counters
 
 pytestmark = pytest.mark.usefixtures('one_thread')
 MAX_FALSE_ALARMS = 0.001  # issue 18: <= 0.1 % flagged of those clear by > 2 cm
@@ -78,6 +80,49 @@ def test_the_compiled_pairs_agree_with_the_eager_ones(robot):
         robot.limits.lower, robot.limits.upper, (3000, robot.dof)), dtype=torch.float32)
     with torch.inference_mode():
         np.testing.assert_allclose(compiled.penetration(q), eager.penetration(q), atol=1e-6)
+
+
+def test_bounding_clusters_hold_their_links_spheres(robot):
+    cluster, centre_spheres, radii = bounding_clusters(robot)
+    links = np.asarray(robot.spheres.link)
+    assert np.all(links[centre_spheres[cluster]] == links), 'a cluster stays on one link'
+    assert len(centre_spheres) < len(links) / 2
+    q = np.random.default_rng(8).uniform(robot.limits.lower, robot.limits.upper, (200, robot.dof))
+    centres = robot.kinematics(dtype=torch.float64)(torch.as_tensor(q),
+                                                    jacobian=False).sphere_centers.numpy()
+    surface = (np.linalg.norm(centres - centres[:, centre_spheres[cluster]], axis=-1)
+               + robot.spheres.radius)
+    assert np.all(surface <= radii[cluster]), 'every member inside its bound, in every q'
+    single = np.bincount(cluster) == 1
+    assert np.all(radii[~single] <= CLUSTER_RADIUS + 1e-3)
+
+
+@pytest.mark.parametrize('compile_kernel', [False, True])
+def test_the_penetration_above_a_floor_is_exact_and_skips_the_clear(robot, compile_kernel):
+    """max(d, floor) exactly, with the kept pairs checked only for the few near contact."""
+    model = PrunedSelfCollision.load(robot, compile_kernel=compile_kernel)
+    model.warm_up()
+    graphs = counters['stats']['unique_graphs']
+    q = torch.as_tensor(np.random.default_rng(6).uniform(
+        robot.limits.lower, robot.limits.upper, (50, 60, robot.dof)), dtype=torch.float32)
+    checked = []
+    model._largest = lambda rows, pairs, radius_sum, largest=model._largest: (
+        checked.append(rows.shape[-1]) or largest(rows, pairs, radius_sum))
+    with torch.inference_mode():
+        depth = model.penetration(q)
+        per_step = -0.02 - torch.linspace(0.0, 0.05, 60)  # as a swept margin gives
+        for floor, most in ((torch.tensor(-0.02), 0.5), (per_step, 0.5), (torch.tensor(-1.0), 1)):
+            checked.clear()
+            torch.testing.assert_close(model.penetration_above(q, floor), torch.maximum(
+                depth, floor), atol=0.0, rtol=0.0)
+            assert int((depth > floor).sum()) <= checked[1] <= most * depth.numel(), checked
+        near = q.view(-1, robot.dof)[depth.view(-1) > -0.02]
+        assert 0 < len(near) < 0.2 * len(depth.view(-1)), 'some near contact, most clear'
+        one = torch.stack([near[0], torch.as_tensor(robot.ready, dtype=torch.float32)])
+        checked.clear()
+        model.penetration_above(one, torch.tensor(-0.02))
+    assert checked == [2, 2], 'the one near configuration is checked twice'
+    assert counters['stats']['unique_graphs'] == graphs, 'no compile after warm_up'
 
 
 def test_a_kernel_that_cannot_compile_warns_once_and_runs_eagerly():

@@ -40,6 +40,16 @@ class SelfCollisionModel(ABC):
         KinematicsResult.sphere_centers gives them.
         """
 
+    def penetration_above(self, q: torch.Tensor, floor: torch.Tensor,
+                          sphere_centers: torch.Tensor | None = None) -> torch.Tensor:
+        """
+        Return max(d, floor) (...) m of q (..., n) rad: all the cost needs of d.
+
+        floor: m, a 0-dim tensor or one of q's leading shape. A model may skip
+        the configurations it can show to clear floor (the pruned model does).
+        """
+        return torch.maximum(self.penetration(q, sphere_centers), floor)
+
     def warm_up(self) -> None:
         """Do now what the first call would do once (compile a kernel); nothing by default."""
 

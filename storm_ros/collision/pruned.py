@@ -10,6 +10,13 @@ computes the analytic penetration over those pairs only, from the sphere
 centres the scene term needs anyway. It is exact where it keeps a pair, so it
 never flags a configuration the full model clears.
 
+The cost needs the penetration only where it exceeds the margin's floor
+(``penetration_above``), and most configurations of a rollout clear every
+kept pair by far (of 540,000 in reaching rollouts, 0.04 % came within 2 cm).
+So the model first bounds each configuration's penetration from above with a
+few bounding spheres (``bounding_clusters``) and checks the kept pairs only
+where the bound reaches the floor.
+
 The pairs file (YAML) holds sphere index pairs and a fingerprint of the sphere
 model and kinematics they were chosen for: loading refuses a file made for
 another sphere file or URDF (PairsError).
@@ -32,6 +39,8 @@ import yaml
 DEFAULT_PAIRS = 'config/self_collision/pruned_pairs.yaml'
 PRUNE_BAND = 0.03  # m: a pair is kept if it holds the largest penetration above -PRUNE_BAND
 CHUNK = 1024  # configurations per pass: temporaries stay in cache (fastest of 256..4096)
+CLUSTER_RADIUS = 0.15  # m: the largest bounding sphere of a cluster (bounding_clusters)
+ROUNDING = 1e-4  # m added to every bounding radius: covers float32 rounding of the bound
 
 
 class PairsError(RuntimeError):
@@ -109,6 +118,37 @@ def load_pairs(robot: RobotModel, path: str | Path | None = None) -> np.ndarray:
     return pairs
 
 
+def bounding_clusters(robot: RobotModel, largest: float = CLUSTER_RADIUS):
+    """
+    Group each link's spheres into clusters, each inside one bounding sphere.
+
+    Returns the cluster of each sphere (S,), and per cluster its centre
+    sphere (C,) and bounding radius (C,) m: the largest distance from the
+    centre sphere's centre to a member's surface, at most ``largest`` m
+    where a sphere allows. Spheres of one link keep their distances in every
+    configuration, so the bound holds for all q. Greedy: each cluster is
+    centred on the sphere that covers most of the link's spheres left.
+    """
+    spheres = robot.spheres
+    centres = robot.kinematics(dtype=torch.float64)(
+        torch.as_tensor(robot.ready[None]), jacobian=False).sphere_centers[0].numpy()
+    reach = np.linalg.norm(centres[:, None] - centres[None], axis=-1) + spheres.radius[None]
+    cluster = np.empty(len(centres), int)
+    centre_spheres, radii = [], []
+    links = np.asarray(spheres.link)
+    for link in dict.fromkeys(spheres.link):
+        left = np.flatnonzero(links == link)
+        while len(left):
+            covers = reach[np.ix_(left, left)] <= largest  # [centre, member]
+            best = int(np.argmax(covers.sum(axis=1)))
+            members = left[covers[best] | (left == left[best])]
+            cluster[members] = len(centre_spheres)
+            centre_spheres.append(left[best])
+            radii.append(reach[left[best], members].max() + ROUNDING)
+            left = np.setdiff1d(left, members)
+    return cluster, np.array(centre_spheres), np.array(radii)
+
+
 def radius_sums(radius: torch.Tensor, pairs: torch.Tensor) -> torch.Tensor:
     """Return r_a + r_b (P, 1) m of the sphere index pairs (P, 2) of radii (S,) m."""
     return (radius[pairs[:, 0]] + radius[pairs[:, 1]])[:, None]
@@ -157,6 +197,12 @@ class PrunedSelfCollision(SelfCollisionModel):
         device = self.kinematics.device
         self._pairs = torch.as_tensor(np.ascontiguousarray(pairs), device=device)
         self._radius_sum = radius_sums(self.kinematics.sphere_radius, self._pairs)
+        # The cluster pairs that hold a kept pair, as pairs of their centre spheres:
+        # r_a + r_b - |c_a - c_b| <= R_A + R_B - |c_A - c_B| bounds every pair within.
+        cluster, centre_spheres, radii = bounding_clusters(robot)
+        held = np.unique(cluster[np.asarray(pairs)], axis=0)
+        self._bounding_pairs = torch.as_tensor(centre_spheres[held], device=device)
+        self._bounding_radius_sum = self.kinematics.chain.tensor(radii[held].sum(axis=1)[:, None])
         self._kernel = CompiledKernel(largest_pair_penetration, compile_kernel, logger)
 
     @classmethod
@@ -175,6 +221,7 @@ class PrunedSelfCollision(SelfCollisionModel):
                 q = torch.zeros(batch, self.kinematics.model.dof, dtype=self._radius_sum.dtype,
                                 device=self._radius_sum.device)
                 self.penetration(q)
+                self.penetration_above(q, torch.tensor(-1.0))  # every one near: checked
 
     @property
     def pair_count(self) -> int:
@@ -188,9 +235,33 @@ class PrunedSelfCollision(SelfCollisionModel):
 
         sphere_centers (B, S, 3) m as KinematicsResult holds them (a view of
         (S, 3, B) storage, read without a copy); computed from q when None.
-        Eagerly the batch goes in chunks, so that the pair temporaries stay in
-        cache; compiled, in one fused pass.
         """
+        rows = self._rows(q, sphere_centers)
+        return self._largest(rows, self._pairs, self._radius_sum).view(q.shape[:-1])
+
+    def penetration_above(self, q: torch.Tensor, floor: torch.Tensor,
+                          sphere_centers: torch.Tensor | None = None) -> torch.Tensor:
+        """
+        Return max(d, floor) (...) m, checking the kept pairs only where the bound reaches floor.
+
+        The bounding clusters' penetration bounds d from above; where it is
+        at most floor, so is d.
+        """
+        rows = self._rows(q, sphere_centers)
+        floor = floor.expand(q.shape[:-1]).reshape(-1)
+        bound = self._largest(rows, self._bounding_pairs, self._bounding_radius_sum)
+        result = torch.maximum(bound, floor)
+        near = torch.nonzero(bound > floor).view(-1)
+        if len(near):
+            # A batch of one would make the compiled kernel specialise and compile
+            # again (seconds) in the middle of a plan: check it twice instead.
+            checked = near.repeat(2) if len(near) == 1 else near
+            largest = self._largest(rows.index_select(2, checked), self._pairs, self._radius_sum)
+            result[checked] = torch.maximum(largest, floor[checked])
+        return result.view(q.shape[:-1])
+
+    def _rows(self, q: torch.Tensor, sphere_centers: torch.Tensor | None) -> torch.Tensor:
+        """Return the sphere centres (S, 3, B) m of q (..., n), computed when None is given."""
         batch = q[..., 0].numel()
         if sphere_centers is None:
             sphere_centers = self.kinematics(q.reshape(-1, q.shape[-1]),
@@ -198,13 +269,21 @@ class PrunedSelfCollision(SelfCollisionModel):
         if sphere_centers.shape != (batch, self.sphere_count, 3):
             raise ValueError(f'sphere_centers must be ({batch}, {self.sphere_count}, 3), '
                              f'got {tuple(sphere_centers.shape)}')
-        rows = sphere_centers.permute(1, 2, 0)
-        pairs = (self._pairs, self._radius_sum)
+        return sphere_centers.permute(1, 2, 0)
+
+    def _largest(self, rows: torch.Tensor, pairs: torch.Tensor,
+                 radius_sum: torch.Tensor) -> torch.Tensor:
+        """
+        Return ``largest_pair_penetration`` (B,) m of centres rows (S, 3, B).
+
+        Eagerly the batch goes in chunks, so that the pair temporaries stay in
+        cache; compiled, in one fused pass.
+        """
         if self._kernel.compiled:
-            return self._kernel(rows, *pairs).view(q.shape[:-1])
-        parts = [largest_pair_penetration(rows[..., start:start + CHUNK], *pairs)
-                 for start in range(0, batch, CHUNK)]
-        return torch.cat(parts).view(q.shape[:-1])
+            return self._kernel(rows, pairs, radius_sum)
+        parts = [largest_pair_penetration(rows[..., start:start + CHUNK], pairs, radius_sum)
+                 for start in range(0, rows.shape[-1], CHUNK)]
+        return torch.cat(parts)
 
 
 def main(argv=None) -> None:

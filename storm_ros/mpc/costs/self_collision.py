@@ -62,5 +62,7 @@ class SelfCollisionCost(CostTerm):
         """Return the weighted cost (K, C) of the checked steps of a rollout (a CheckedRollout)."""
         s = self.settings
         centers = checked.kinematics.sphere_centers if self.model.uses_sphere_centers else None
-        depth = self.model.penetration(checked.q, centers) + checked.self_inflation
+        # Below -(margin + inflation) the cost is 0 whatever the depth.
+        floor = -(s.margin + checked.self_inflation)
+        depth = self.model.penetration_above(checked.q, floor, centers) + checked.self_inflation
         return s.weight * (depth.add_(s.margin).clamp_(min=0.0) / s.margin)
