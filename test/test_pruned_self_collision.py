@@ -99,25 +99,29 @@ def test_bounding_clusters_hold_their_links_spheres(robot):
 
 @pytest.mark.parametrize('compile_kernel', [False, True])
 def test_the_penetration_above_a_floor_is_exact_and_skips_the_clear(robot, compile_kernel):
-    """max(d, floor) exactly, with the kept pairs checked only for the few near contact."""
+    """max(d, floor) exactly; the kept pairs checked only for the few near contact, if few."""
     model = PrunedSelfCollision.load(robot, compile_kernel=compile_kernel)
     model.warm_up()
     graphs = counters['stats']['unique_graphs']
-    q = torch.as_tensor(np.random.default_rng(6).uniform(
-        robot.limits.lower, robot.limits.upper, (50, 60, robot.dof)), dtype=torch.float32)
+    uniform = torch.as_tensor(np.random.default_rng(6).uniform(
+        robot.limits.lower, robot.limits.upper, (20_000, robot.dof)), dtype=torch.float32)
     checked = []
-    model._largest = lambda rows, pairs, radius_sum, largest=model._largest: (
-        checked.append(rows.shape[-1]) or largest(rows, pairs, radius_sum))
     with torch.inference_mode():
+        depth = model.penetration(uniform)
+        # As in a rollout: most configurations far from contact, a few near it.
+        near, far = uniform[depth > -0.02], uniform[depth < -0.15]
+        q = torch.cat([near[:60], far[:2940]]).view(50, 60, robot.dof)
         depth = model.penetration(q)
+        model._largest = lambda rows, pairs, radius_sum, largest=model._largest: (
+            checked.append(rows.shape[-1]) or largest(rows, pairs, radius_sum))
         per_step = -0.02 - torch.linspace(0.0, 0.05, 60)  # as a swept margin gives
-        for floor, most in ((torch.tensor(-0.02), 0.5), (per_step, 0.5), (torch.tensor(-1.0), 1)):
+        for floor, selected in ((torch.tensor(-0.02), True), (per_step, True),
+                                (torch.tensor(-1.0), False)):
             checked.clear()
             torch.testing.assert_close(model.penetration_above(q, floor), torch.maximum(
                 depth, floor), atol=0.0, rtol=0.0)
-            assert int((depth > floor).sum()) <= checked[1] <= most * depth.numel(), checked
-        near = q.view(-1, robot.dof)[depth.view(-1) > -0.02]
-        assert 0 < len(near) < 0.2 * len(depth.view(-1)), 'some near contact, most clear'
+            assert int((depth > floor).sum()) <= checked[1], checked
+            assert (checked[1] < depth.numel() / 8) == selected, checked
         one = torch.stack([near[0], torch.as_tensor(robot.ready, dtype=torch.float32)])
         checked.clear()
         model.penetration_above(one, torch.tensor(-0.02))

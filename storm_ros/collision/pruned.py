@@ -41,6 +41,10 @@ PRUNE_BAND = 0.03  # m: a pair is kept if it holds the largest penetration above
 CHUNK = 1024  # configurations per pass: temporaries stay in cache (fastest of 256..4096)
 CLUSTER_RADIUS = 0.15  # m: the largest bounding sphere of a cluster (bounding_clusters)
 ROUNDING = 1e-4  # m added to every bounding radius: covers float32 rounding of the bound
+# Selecting a near configuration's centres and checking it costs about 3x checking it
+# in place (6,000 configurations, one thread: 0.44 against 0.14 us), so beyond this
+# share of the batch every configuration is checked.
+SELECT_AT_MOST = 0.125
 
 
 class PairsError(RuntimeError):
@@ -221,7 +225,7 @@ class PrunedSelfCollision(SelfCollisionModel):
                 q = torch.zeros(batch, self.kinematics.model.dof, dtype=self._radius_sum.dtype,
                                 device=self._radius_sum.device)
                 self.penetration(q)
-                self.penetration_above(q, torch.tensor(-1.0))  # every one near: checked
+                self.penetration_above(q, torch.tensor(-1.0))  # the bounding pairs too
 
     @property
     def pair_count(self) -> int:
@@ -250,8 +254,11 @@ class PrunedSelfCollision(SelfCollisionModel):
         rows = self._rows(q, sphere_centers)
         floor = floor.expand(q.shape[:-1]).reshape(-1)
         bound = self._largest(rows, self._bounding_pairs, self._bounding_radius_sum)
-        result = torch.maximum(bound, floor)
         near = torch.nonzero(bound > floor).view(-1)
+        if len(near) > len(bound) * SELECT_AT_MOST:
+            bound = self._largest(rows, self._pairs, self._radius_sum)
+            return torch.maximum(bound, floor).view(q.shape[:-1])
+        result = torch.maximum(bound, floor)
         if len(near):
             # A batch of one would make the compiled kernel specialise and compile
             # again (seconds) in the middle of a plan: check it twice instead.
