@@ -168,8 +168,8 @@ def pair_penetrations(rows: torch.Tensor, pairs: torch.Tensor,
     """
     # Compiled, the two index columns must stay strided views: from contiguous
     # (P,) indices inductor vectorises over the pairs with emulated gathers
-    # instead of over the batch, 10-15x slower (15,000 configurations: 30
-    # against 2.9 ms, one thread).
+    # instead of over the batch, 10-15x slower (15,000 configurations, one
+    # thread: 28-37 against 2.2-2.6 ms).
     delta = (rows.index_select(0, pairs[:, 0]) - rows.index_select(0, pairs[:, 1])).square()
     return radius_sum - (delta[:, 0] + delta[:, 1] + delta[:, 2]).sqrt()
 
