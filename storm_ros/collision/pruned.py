@@ -256,8 +256,8 @@ class PrunedSelfCollision(SelfCollisionModel):
         bound = self._largest(rows, self._bounding_pairs, self._bounding_radius_sum)
         near = torch.nonzero(bound > floor).view(-1)
         if len(near) > len(bound) * SELECT_AT_MOST:
-            bound = self._largest(rows, self._pairs, self._radius_sum)
-            return torch.maximum(bound, floor).view(q.shape[:-1])
+            largest = self._largest(rows, self._pairs, self._radius_sum)
+            return torch.maximum(largest, floor).view(q.shape[:-1])
         result = torch.maximum(bound, floor)
         if len(near):
             # A batch of one would make the compiled kernel specialise and compile
