@@ -56,12 +56,17 @@ class PairsError(RuntimeError):
         self.reason = reason
 
 
+def ready_sphere_centres(robot: RobotModel) -> np.ndarray:
+    """Return the sphere centres (S, 3) m at the ready pose, in float64."""
+    return robot.kinematics(dtype=torch.float64)(
+        torch.as_tensor(robot.ready[None]), jacobian=False).sphere_centers[0].numpy()
+
+
 def fingerprint(robot: RobotModel) -> str:
     """Return a digest of the sphere model and of the sphere centres at the ready pose."""
     spheres = robot.spheres
     first, second, _ = spheres.self_collision_sphere_pairs()
-    centres = robot.kinematics(dtype=torch.float64)(
-        torch.as_tensor(robot.ready[None]), jacobian=False).sphere_centers.numpy()
+    centres = ready_sphere_centres(robot)
     digest = hashlib.sha256()
     for array in (spheres.radius, first, second, np.round(centres, 6)):
         digest.update(np.ascontiguousarray(array, np.float64).tobytes())
@@ -134,8 +139,7 @@ def bounding_clusters(robot: RobotModel, largest: float = CLUSTER_RADIUS):
     centred on the sphere that covers most of the link's spheres left.
     """
     spheres = robot.spheres
-    centres = robot.kinematics(dtype=torch.float64)(
-        torch.as_tensor(robot.ready[None]), jacobian=False).sphere_centers[0].numpy()
+    centres = ready_sphere_centres(robot)
     reach = np.linalg.norm(centres[:, None] - centres[None], axis=-1) + spheres.radius[None]
     cluster = np.empty(len(centres), int)
     centre_spheres, radii = [], []
@@ -224,8 +228,8 @@ class PrunedSelfCollision(SelfCollisionModel):
             for batch in WARM_UP_BATCHES:
                 q = torch.zeros(batch, self.kinematics.model.dof, dtype=self._radius_sum.dtype,
                                 device=self._radius_sum.device)
-                self.penetration(q)
-                self.penetration_above(q, torch.tensor(-1.0))  # the bounding pairs too
+                # Every configuration near this floor: the bounding pairs, then all pairs.
+                self.penetration_above(q, torch.tensor(-1.0))
 
     @property
     def pair_count(self) -> int:
