@@ -122,10 +122,12 @@ def test_the_penetration_above_a_floor_is_exact_and_skips_the_clear(robot, compi
                 depth, floor), atol=0.0, rtol=0.0)
             assert int((depth > floor).sum()) <= checked[1], checked
             assert (checked[1] < depth.numel() / 8) == selected, checked
-        one = torch.stack([near[0], torch.as_tensor(robot.ready, dtype=torch.float32)])
+        one_near = torch.cat([near[:1], far[:15]])
+        expected = model.penetration(one_near).clamp(min=-0.02)
         checked.clear()
-        model.penetration_above(one, torch.tensor(-0.02))
-    assert checked == [2, 2], 'the one near configuration is checked twice'
+        torch.testing.assert_close(model.penetration_above(one_near, torch.tensor(-0.02)),
+                                   expected, atol=0.0, rtol=0.0)
+    assert checked == [16, 2], 'the one near configuration is checked twice'
     assert counters['stats']['unique_graphs'] == graphs, 'no compile after warm_up'
 
 
