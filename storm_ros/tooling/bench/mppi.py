@@ -13,10 +13,9 @@ with the time of each part of an iteration (sampling, rollout with
 kinematics, the checked collision steps, each cost term, the plan) timed
 twice. Inside the steps, the medians of the parts and 'rest', the step's
 median less theirs: the sum of the terms, the weights, the mean and noise
-update, the warm start's shift, the planner's start state and its command
-(0.8-1.3 ms at 200-500 particles on the 2-core AMD EPYC of docs/compute.md).
-Alone, each part called again on the same inputs, which are then in cache:
-at 500 x 30 those added up to 8.3 of a 14.5 ms step there.
+update, the warm start's shift, the planner's start state and its command.
+Alone, each part called again on the same inputs, which are then in cache,
+so they add up to less than the step (docs/compute.md, "The eighth session").
 """
 
 import dataclasses
